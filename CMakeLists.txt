@@ -29,6 +29,36 @@ if(VIOMC_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# AVX2 + FMA for the dense linear algebra when the build machine has them (x86-64-v3): the EKF's
+# covariance downdate runs ~3.5x faster than on the SSE2 baseline (the README benchmark table).
+# Debian's Ceres is built for the baseline with Eigen's 16-byte alignment,
+# and Eigen objects cross its interface, so Eigen's alignment stays at 16 bytes here too (it then
+# uses unaligned AVX loads). Results are bit-reproducible per build; a build with another ISA
+# level rounds differently in the last bits. -DVIOMC_ISA=baseline turns it off.
+set(VIOMC_ISA "auto" CACHE STRING "auto (AVX2+FMA when the build CPU has them), avx2 or baseline")
+if(VIOMC_ISA STREQUAL "auto")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
+  check_cxx_source_runs("int main() { __builtin_cpu_init();
+    return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+    VIOMC_CPU_HAS_AVX2_FMA)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(VIOMC_CPU_HAS_AVX2_FMA)
+    set(VIOMC_ISA_RESOLVED avx2)
+  else()
+    set(VIOMC_ISA_RESOLVED baseline)
+  endif()
+else()
+  set(VIOMC_ISA_RESOLVED ${VIOMC_ISA})
+endif()
+if(VIOMC_ISA_RESOLVED STREQUAL "avx2")
+  add_compile_options(-mavx2 -mfma)
+  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+elseif(NOT VIOMC_ISA_RESOLVED STREQUAL "baseline")
+  message(FATAL_ERROR "VIOMC_ISA must be auto, avx2 or baseline, not '${VIOMC_ISA}'")
+endif()
+message(STATUS "viomc instruction set: ${VIOMC_ISA_RESOLVED}")
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)
