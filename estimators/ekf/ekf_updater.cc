@@ -75,37 +75,44 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
 
   if (!rows.empty()) {
     const int m = 2 * static_cast<int>(rows.size());
-    // PHt = P H^T (n x m), from the 21 columns of each row block.
+    // Every row block touches the same 12 columns (current pose [0, 6), extrinsics [15, 21)),
+    // then 6 of its group and 3 of its feature. P H^T and S = H P H^T are formed block by block:
+    //   P H^T = P[:, pose] H_pose^T + P[:, ext] H_ext^T + sum_k P[:, g_k] H_g,k^T + P[:, f_k] H_f,k^T
+    // (the shared part is one n x 12 x m product), never with a dense H.
+    Eigen::MatrixXd H_shared(m, 12);
+    for (size_t k = 0; k < rows.size(); ++k) H_shared.middleRows<2>(2 * k) = rows[k].H.leftCols<12>();
+    const auto& P = state_.P;
     Eigen::MatrixXd PHt(n, m);
+    PHt.noalias() = P.leftCols<6>() * H_shared.leftCols<6>().transpose();
+    PHt.noalias() += P.middleCols<6>(kExtrinsicsOffset) * H_shared.rightCols<6>().transpose();
     for (size_t k = 0; k < rows.size(); ++k) {
-      Eigen::Matrix<double, Eigen::Dynamic, 2> block = Eigen::MatrixXd::Zero(n, 2);
-      for (int c = 0; c < 21; ++c) {
-        block += state_.P.col(rows[k].columns[c]) * rows[k].H.col(c).transpose();
-      }
-      PHt.middleCols<2>(2 * k) = block;
+      const Row& row = rows[k];
+      auto block = PHt.middleCols<2>(2 * k);
+      block.noalias() += P.middleCols<6>(row.columns[12]) * row.H.block<2, 6>(0, 12).transpose();
+      block.noalias() += P.middleCols<3>(row.columns[18]) * row.H.rightCols<3>().transpose();
     }
-    // S = H P H^T + sigma^2 I, from the rows of PHt at each block's columns.
+    // S = H (P H^T) + s^2 I, with H applied to the rows of P H^T the same way.
     Eigen::MatrixXd S(m, m);
+    S.noalias() = H_shared.leftCols<6>() * PHt.topRows<6>();
+    S.noalias() += H_shared.rightCols<6>() * PHt.middleRows<6>(kExtrinsicsOffset);
     for (size_t k = 0; k < rows.size(); ++k) {
-      Eigen::MatrixXd HPHt = Eigen::MatrixXd::Zero(2, m);
-      for (int c = 0; c < 21; ++c) {
-        HPHt += rows[k].H.col(c) * PHt.row(rows[k].columns[c]);
-      }
-      S.middleRows<2>(2 * k) = HPHt;
+      const Row& row = rows[k];
+      auto block = S.middleRows<2>(2 * k);
+      block.noalias() += row.H.block<2, 6>(0, 12) * PHt.middleRows<6>(row.columns[12]);
+      block.noalias() += row.H.rightCols<3>() * PHt.middleRows<3>(row.columns[18]);
     }
     S = 0.5 * (S + S.transpose()).eval();
     S.diagonal().array() += sigma2;
     Eigen::VectorXd r(m);
     for (size_t k = 0; k < rows.size(); ++k) r.segment<2>(2 * k) = rows[k].r;
-    // With S = L L^T and W = L^-1 (P H^T)^T: dx = W^T L^-1 r and P <- P - W^T W, a symmetric
-    // rank-m downdate equal to the Joseph form at the optimal gain.
+    // With S = L L^T and Y = P H^T L^-T (n x m): dx = Y L^-1 r and P <- P - Y Y^T, a symmetric
+    // rank-m downdate equal to the Joseph form at the optimal gain (only its lower half is
+    // computed, then mirrored).
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
-    Eigen::MatrixXd W = PHt.transpose();
-    llt.matrixL().solveInPlace(W);
-    Eigen::VectorXd z = r;
-    llt.matrixL().solveInPlace(z);
-    const Eigen::VectorXd dx = W.transpose() * z;
-    state_.P.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose(), -1.0);
+    llt.matrixU().solveInPlace<Eigen::OnTheRight>(PHt);
+    llt.matrixL().solveInPlace(r);
+    const Eigen::VectorXd dx = PHt * r;
+    state_.P.selfadjointView<Eigen::Lower>().rankUpdate(PHt, -1.0);
     state_.P.triangularView<Eigen::StrictlyUpper>() = state_.P.transpose();
     ApplyCorrection(&state_, dx);
   }

@@ -4,8 +4,10 @@
 /// For feature j with residual r_j = uv_j - pi(...) and Jacobian H_j (2 x n, nonzero only in the
 /// 21 columns of the current pose, the extrinsics, its group and itself):
 ///   gate:   r_j^T (H_j P H_j^T + s^2 I)^-1 r_j <= chi2_2(gate_probability) = -2 ln(1 - p)
-///   stack the accepted: S = H P H^T + s^2 I = L L^T,  W = L^-1 (P H^T)^T
-///   dx = W^T L^-1 r,  P <- P - W^T W   (the Joseph form at the optimal gain, kept symmetric)
+///   stack the accepted: S = H P H^T + s^2 I = L L^T,  Y = P H^T L^-T   (n x m)
+///   dx = Y L^-1 r,  P <- P - Y Y^T   (the Joseph form at the optimal gain, kept symmetric)
+/// P H^T and S are formed from H's blocks (shared pose/extrinsics columns, then each feature's
+/// group and own columns), never from a dense H: O(n m) for them, O(n^2 m / 2) for the downdate.
 /// Features whose tracks are missing from the frame, or whose point is behind the camera, leave
 /// the state (marginalized), and groups left empty with them.
 #pragma once
