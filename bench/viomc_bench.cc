@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <map>
 
+#include "core/allocator.h"
 #include "estimators/ekf/ekf.h"
 #include "estimators/ekf/ekf_updater.h"
 #include "experiments/trial_runner.h"
@@ -177,4 +178,11 @@ BENCHMARK(BM_TrialMetrics)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace viomc
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  viomc::core::RetainFreedMemory();  // as the viomc program does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

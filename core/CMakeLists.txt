@@ -1,4 +1,5 @@
 add_library(viomc_core
+  allocator.cc
   camera.cc
   imu_integration.cc
   imu_noise.cc

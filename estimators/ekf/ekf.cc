@@ -144,6 +144,8 @@ void Ekf::InsertFeatures(const core::FeatureFrame& f) {
   // expressed in its group's camera, the identity map for a group cloned at this frame; for an
   // older group the relative pose between the two is taken as known.
   const core::Pose g_cr_c = g_crs * g_sc;
+  std::vector<Feature> new_features;
+  std::vector<core::Mat3> new_covariances;
   for (int64_t id : ready) {
     const Candidate& c = initializer_.Get(id);
     const core::Vec3 X_c = g_sc.Inverse() * (c.g_sc0 * PointOfLogDepth(c.p));
@@ -169,10 +171,12 @@ void Ekf::InsertFeatures(const core::FeatureFrame& f) {
     feature.group_id = group.id;
     feature.p = LogDepthParameters(X_cr, &d_pr_d_X);
     const core::Mat3 J = d_pr_d_X * g_cr_c.R * d_X_d_p;
-    AddFeature(&state_, feature, J * P_c * J.transpose());
+    new_features.push_back(feature);
+    new_covariances.push_back(J * P_c * J.transpose());
     initializer_.Remove(id);
     ++stats_.features_initialized;
   }
+  AddFeatures(&state_, new_features, new_covariances);
   // A group created for features that all failed to attach is removed again.
   RemoveFeatures(&state_, std::vector<char>(state_.features.size(), 0));
 }

@@ -28,8 +28,10 @@ namespace {
 /// Inserts `count` zero rows and columns at `at`.
 void InsertZeros(Eigen::MatrixXd* P, int at, int count) {
   const int n = static_cast<int>(P->rows());
-  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n + count, n + count);
+  Eigen::MatrixXd Q(n + count, n + count);
   const int tail = n - at;
+  Q.middleRows(at, count).setZero();
+  Q.middleCols(at, count).setZero();
   Q.topLeftCorner(at, at) = P->topLeftCorner(at, at);
   Q.topRightCorner(at, tail) = P->topRightCorner(at, tail);
   Q.bottomLeftCorner(tail, at) = P->bottomLeftCorner(tail, at);
@@ -57,10 +59,19 @@ void AddGroup(EkfState* state, int64_t id) {
 }
 
 void AddFeature(EkfState* state, const Feature& feature, const Mat3& P_ff) {
+  AddFeatures(state, {feature}, {P_ff});
+}
+
+void AddFeatures(EkfState* state, const std::vector<Feature>& features,
+                 const std::vector<Mat3>& P_ff) {
+  if (features.empty()) return;
   const int at = static_cast<int>(state->P.rows());
-  InsertZeros(&state->P, at, kFeatureDim);
-  state->P.block<3, 3>(at, at) = P_ff;
-  state->features.push_back(feature);
+  InsertZeros(&state->P, at, kFeatureDim * static_cast<int>(features.size()));
+  for (size_t j = 0; j < features.size(); ++j) {
+    state->P.block<3, 3>(at + kFeatureDim * static_cast<int>(j),
+                         at + kFeatureDim * static_cast<int>(j)) = P_ff[j];
+    state->features.push_back(features[j]);
+  }
   Reindex(state);
 }
 
@@ -86,9 +97,23 @@ void RemoveFeatures(EkfState* state, const std::vector<char>& remove) {
   }
   const int m = static_cast<int>(keep_columns.size());
   if (m != state->P.rows()) {
+    // The kept indices as runs of consecutive ones: (first old index, first new index, length).
+    struct Run {
+      int from, to, length;
+    };
+    std::vector<Run> runs;
+    for (int i = 0; i < m; ++i) {
+      if (!runs.empty() && runs.back().from + runs.back().length == keep_columns[i]) {
+        ++runs.back().length;
+      } else {
+        runs.push_back({keep_columns[i], i, 1});
+      }
+    }
     Eigen::MatrixXd Q(m, m);
-    for (int c = 0; c < m; ++c) {
-      for (int r = 0; r < m; ++r) Q(r, c) = state->P(keep_columns[r], keep_columns[c]);
+    for (const Run& c : runs) {
+      for (const Run& r : runs) {
+        Q.block(r.to, c.to, r.length, c.length) = state->P.block(r.from, c.from, r.length, c.length);
+      }
     }
     state->P.swap(Q);
   }

@@ -65,6 +65,11 @@ void AddGroup(EkfState* state, int64_t id);
 /// Appends a feature with covariance P_ff, uncorrelated with the rest of the state.
 void AddFeature(EkfState* state, const Feature& feature, const Mat3& P_ff);
 
+/// Appends features with covariances P_ff[j], uncorrelated with the rest of the state and each
+/// other: one resize of P for the batch.
+void AddFeatures(EkfState* state, const std::vector<Feature>& features,
+                 const std::vector<Mat3>& P_ff);
+
 /// Removes the features whose `remove` flag is set, and then every group left with no feature;
 /// drops their rows and columns of P (marginalization).
 void RemoveFeatures(EkfState* state, const std::vector<char>& remove);

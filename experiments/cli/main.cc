@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/allocator.h"
 #include "core/errors.h"
 #include "experiments/cli/command_line.h"
 
@@ -26,6 +27,7 @@ std::string ValidNames() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  viomc::core::RetainFreedMemory();
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;
