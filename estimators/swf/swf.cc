@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -164,6 +165,8 @@ class Swf::Impl {
   }
   void SetPrior(std::unique_ptr<PriorFactor> prior);
   int Solve();
+  void KeepSolveStart();
+  void RestoreSolveStart();
   void Gate();
   void Relinearize();
   void UpdateLatest();
@@ -185,6 +188,11 @@ class Swf::Impl {
   std::vector<core::ImuSample> imu_;  ///< samples from the newest state (or dropped one) on
   int64_t integrated_until_ns_ = 0;   ///< time of the newest state created
   int64_t next_state_id_ = 0;
+  /// The values the last solve started from (for Swf::SolveLastWindowAgain).
+  std::vector<std::pair<int64_t, std::array<double, kPoseAmbient + kMotionSize>>> start_states_;
+  std::vector<std::pair<int64_t, std::array<double, 3>>> start_landmarks_;  ///< by track id
+
+  friend class Swf;
 };
 
 void Swf::Impl::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
@@ -504,7 +512,37 @@ void Swf::Impl::TriangulateNew() {
   }
 }
 
+void Swf::Impl::KeepSolveStart() {
+  start_states_.resize(states_.size());
+  for (size_t i = 0; i < states_.size(); ++i) {
+    start_states_[i].first = states_[i]->id;
+    std::copy_n(states_[i]->pose, kPoseAmbient, start_states_[i].second.begin());
+    std::copy_n(states_[i]->motion, kMotionSize, start_states_[i].second.begin() + kPoseAmbient);
+  }
+  start_landmarks_.resize(landmarks_.size());
+  size_t k = 0;
+  for (const auto& [track, l] : landmarks_) {
+    start_landmarks_[k].first = track;
+    std::copy_n(l->inverse_depth, 3, start_landmarks_[k].second.begin());
+    ++k;
+  }
+}
+
+void Swf::Impl::RestoreSolveStart() {
+  for (const auto& [id, values] : start_states_) {
+    if (State* s = FindState(id)) {
+      std::copy_n(values.begin(), kPoseAmbient, s->pose);
+      std::copy_n(values.begin() + kPoseAmbient, kMotionSize, s->motion);
+    }
+  }
+  for (const auto& [track, values] : start_landmarks_) {
+    const auto it = landmarks_.find(track);
+    if (it != landmarks_.end()) std::copy_n(values.begin(), 3, it->second->inverse_depth);
+  }
+}
+
 int Swf::Impl::Solve() {
+  KeepSolveStart();
   ceres::Solver::Options o;
   o.linear_solver_type =
       options_.linear_solver == "sparse-schur" ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
@@ -707,5 +745,10 @@ EstimatorStats Swf::Stats() const { return impl_->stats_; }
 int Swf::WindowStates() const { return static_cast<int>(impl_->states_.size()); }
 
 int Swf::WindowLandmarks() const { return static_cast<int>(impl_->landmarks_.size()); }
+
+int Swf::SolveLastWindowAgain() {
+  impl_->RestoreSolveStart();
+  return impl_->Solve();
+}
 
 }  // namespace viomc::estimators::swf

@@ -58,6 +58,12 @@ class Swf final : public Estimator {
   /// Landmarks in the window now.
   int WindowLandmarks() const;
 
+  /// Benchmark hook: solves the window of the last frame again, from the values that frame's
+  /// solve started from, and returns the solver iterations. The frame's gate and
+  /// re-integration are not undone (the window is the one after them); the window is left at
+  /// the new solution and nothing else changes.
+  int SolveLastWindowAgain();
+
  private:
   class Impl;
   std::unique_ptr<Impl> impl_;
