@@ -4,7 +4,8 @@
 ///   BM_EkfUpdate/N         one frame's update with N in-state features (UpdateWithFrame)
 ///   BM_EkfUpdateFloor/N    the dense covariance work any EKF of that size does per frame,
 ///                          P - K S K^T in plain Eigen with the same n and m = 2N
-///   BM_EkfTrial            a whole 80 s trial of the default world at sigma_px = 1
+///   BM_EkfTrial/N          a whole 80 s trial of the default world at sigma_px = 1, with at most
+///                          N features in the state (60 is the default)
 ///   BM_MakeWorld, BM_MakeTrial, BM_TrialMetrics   simulation and evaluation per trial
 #include <benchmark/benchmark.h>
 
@@ -139,14 +140,19 @@ void BM_EkfUpdateFloor(benchmark::State& state) {
 BENCHMARK(BM_EkfUpdateFloor)->Arg(30)->Arg(60)->Arg(120)->Unit(benchmark::kMicrosecond);
 
 void BM_EkfTrial(benchmark::State& state) {
+  estimators::EstimatorOptions options;
+  options.ekf.max_features = static_cast<int>(state.range(0));
+  options.ekf.max_groups = std::max(12, options.ekf.max_features / 5);
+  experiments::TrialRecord r;
   for (auto _ : state) {
-    const experiments::TrialRecord r =
-        experiments::RunTrial(DefaultWorld(), DefaultTrial(), "ekf", Sensors(),
-                              estimators::EstimatorOptions{}, experiments::RunOptions{});
+    r = experiments::RunTrial(DefaultWorld(), DefaultTrial(), "ekf", Sensors(), options,
+                              experiments::RunOptions{});
     benchmark::DoNotOptimize(r.estimates.data());
   }
+  state.counters["features_mean"] = r.stats.FeaturesInStateMean();
+  state.counters["frames"] = static_cast<double>(r.stats.frames);
 }
-BENCHMARK(BM_EkfTrial)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_EkfTrial)->Arg(30)->Arg(60)->Arg(120)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_MakeWorld(benchmark::State& state) {
   for (auto _ : state) {
