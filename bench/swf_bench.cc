@@ -8,7 +8,7 @@
 ///                           its frame's solve started from
 ///   BM_SwfTrial/K           a whole 80 s trial of the default world at sigma_px = 1, window K
 ///
-/// Counters: iterations (solver iterations per solve, or per frame for a trial), states,
+/// Counters: solver_iterations (solver iterations per solve, or per frame for a trial), states,
 /// landmarks and residual_blocks of the window (after the frame).
 #include <benchmark/benchmark.h>
 
@@ -105,7 +105,7 @@ void BM_SwfWindowSolve(benchmark::State& state) {
   estimators::swf::Swf& swf = WindowFor(static_cast<int>(state.range(0)));
   int iterations = 0;
   for (auto _ : state) iterations = swf.SolveLastWindowAgain();
-  state.counters["iterations"] = iterations;
+  state.counters["solver_iterations"] = iterations;
   state.counters["states"] = swf.WindowStates();
   state.counters["landmarks"] = swf.WindowLandmarks();
   state.counters["residual_blocks"] = swf.Stats().solver_log.back().residual_blocks;
@@ -125,7 +125,7 @@ void BM_SwfTrial(benchmark::State& state) {
   double blocks = 0;
   for (const estimators::SolverFrameLog& log : r.stats.solver_log) blocks += log.residual_blocks;
   state.counters["frames"] = frames;
-  state.counters["iterations"] = static_cast<double>(r.stats.solver_iterations) / frames;
+  state.counters["solver_iterations"] = static_cast<double>(r.stats.solver_iterations) / frames;
   state.counters["landmarks"] = r.stats.FeaturesInStateMean();
   state.counters["residual_blocks"] = blocks / frames;
 }
