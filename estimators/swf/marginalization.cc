@@ -38,6 +38,23 @@ struct EliminatedBlock {
   }
 };
 
+/// The scaled pseudo-inverse of the file comment for a fixed-size block (no heap).
+template <int N>
+Eigen::Matrix<double, N, N> ScaledPseudoInverseFixed(const Eigen::Matrix<double, N, N>& H) {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  using Mat = Eigen::Matrix<double, N, N>;
+  Vec d;
+  for (int i = 0; i < N; ++i) d(i) = H(i, i) > 0 ? 1.0 / std::sqrt(H(i, i)) : 1.0;
+  const Mat Hs = d.asDiagonal() * H * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (Hs + Hs.transpose()));
+  const Vec& s = eig.eigenvalues();
+  const double floor = kRelativeEigenvalueFloor * std::max(s.maxCoeff(), 0.0);
+  Vec s_inv;
+  for (int i = 0; i < N; ++i) s_inv(i) = s(i) > floor && s(i) > 0 ? 1.0 / s(i) : 0.0;
+  return d.asDiagonal() * eig.eigenvectors() * s_inv.asDiagonal() *
+         eig.eigenvectors().transpose() * d.asDiagonal();
+}
+
 }  // namespace
 
 Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& H) {
@@ -66,6 +83,8 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
   }
   for (size_t i = 0; i < eliminated.size(); ++i)
     elim_index[eliminated[i].values] = static_cast<int>(i);
+  // Only the upper block triangle of H is accumulated (block (i, j) with offset i <= offset j);
+  // the lower one is its mirror, set at the end.
   out->H = Eigen::MatrixXd::Zero(dim, dim);
   out->b = Eigen::VectorXd::Zero(dim);
   std::vector<EliminatedBlock> elim(eliminated.size());
@@ -75,19 +94,23 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
     elim[i].b = Eigen::VectorXd::Zero(t);
   }
 
-  std::vector<RowMajor> ambient;
-  std::vector<Eigen::MatrixXd> tangent;
+  // Workspaces reused by every factor: the ambient Jacobians (row-major, Ceres' layout), the
+  // tangent ones (column-major) and the residual.
+  std::vector<double> ambient, tangent, residual;
   std::vector<double*> jacobian_ptrs;
+  std::vector<int> where, tangent_offset;
+  std::vector<const Variable*> var;
+  using ColMap = Eigen::Map<Eigen::MatrixXd>;
   for (const FactorRef& f : factors) {
     const int m = f.cost->num_residuals();
     const auto& sizes = f.cost->parameter_block_sizes();
     const size_t n = f.blocks.size();
-    ambient.assign(n, RowMajor());
-    tangent.assign(n, Eigen::MatrixXd());
     jacobian_ptrs.assign(n, nullptr);
     // Where each block goes: +1 + index for dense, -1 - index for eliminated, 0 for fixed.
-    std::vector<int> where(n, 0);
-    std::vector<const Variable*> var(n, nullptr);
+    where.assign(n, 0);
+    var.assign(n, nullptr);
+    tangent_offset.assign(n, 0);
+    size_t ambient_size = 0, tangent_size = 0;
     for (size_t k = 0; k < n; ++k) {
       if (auto it = dense_index.find(f.blocks[k]); it != dense_index.end()) {
         where[k] = 1 + it->second;
@@ -98,10 +121,20 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
       } else {
         continue;
       }
-      ambient[k].resize(m, sizes[k]);
-      jacobian_ptrs[k] = ambient[k].data();
+      ambient_size += static_cast<size_t>(m) * sizes[k];
+      tangent_offset[k] = static_cast<int>(tangent_size);
+      tangent_size += static_cast<size_t>(m) * var[k]->TangentSize();
     }
-    Eigen::VectorXd r(m);
+    if (ambient.size() < ambient_size) ambient.resize(ambient_size);
+    if (tangent.size() < tangent_size) tangent.resize(tangent_size);
+    if (residual.size() < static_cast<size_t>(m)) residual.resize(m);
+    size_t offset = 0;
+    for (size_t k = 0; k < n; ++k) {
+      if (!where[k]) continue;
+      jacobian_ptrs[k] = ambient.data() + offset;
+      offset += static_cast<size_t>(m) * sizes[k];
+    }
+    Eigen::Map<Eigen::VectorXd> r(residual.data(), m);
     if (!f.cost->Evaluate(f.blocks.data(), r.data(), jacobian_ptrs.data())) return false;
     double weight = 1.0;
     if (f.loss) {
@@ -112,52 +145,69 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
     if (weight == 0.0) continue;
     for (size_t k = 0; k < n; ++k) {
       if (!where[k]) continue;
+      ColMap T(tangent.data() + tangent_offset[k], m, var[k]->TangentSize());
+      const Eigen::Map<const RowMajor> A(jacobian_ptrs[k], m, sizes[k]);
       if (var[k]->is_pose) {
-        double plus[7 * 6];
-        PoseManifold().PlusJacobian(f.blocks[k], plus);
-        tangent[k] = ambient[k] * Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>>(plus);
+        Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
+        PoseManifold().PlusJacobian(f.blocks[k], plus.data());
+        T.noalias() = A * plus;
       } else {
-        tangent[k] = ambient[k];
+        T = A;
       }
     }
+    auto tangent_of = [&](size_t k) {
+      return ColMap(tangent.data() + tangent_offset[k], m, var[k]->TangentSize());
+    };
     for (size_t k = 0; k < n; ++k) {
       if (!where[k]) continue;
-      const Eigen::MatrixXd Jt_k = weight * tangent[k].transpose();
+      const ColMap T_k = tangent_of(k);
       if (where[k] > 0) {
-        const int ik = where[k] - 1, ok = out->offsets[ik];
-        out->b.segment(ok, tangent[k].cols()) += Jt_k * r;
+        const int ok = out->offsets[where[k] - 1];
+        out->b.segment(ok, T_k.cols()).noalias() += weight * (T_k.transpose() * r);
         for (size_t l = 0; l < n; ++l) {
           if (where[l] <= 0) continue;
-          const int il = where[l] - 1, ol = out->offsets[il];
-          out->H.block(ok, ol, tangent[k].cols(), tangent[l].cols()) += Jt_k * tangent[l];
+          const int ol = out->offsets[where[l] - 1];
+          if (ol < ok) continue;  // the lower triangle: its mirror (l, k) is accumulated
+          const ColMap T_l = tangent_of(l);
+          out->H.block(ok, ol, T_k.cols(), T_l.cols()).noalias() +=
+              weight * (T_k.transpose() * T_l);
         }
       } else {
         EliminatedBlock& e = elim[-1 - where[k]];
-        e.b += Jt_k * r;
+        e.b.noalias() += weight * (T_k.transpose() * r);
         for (size_t l = 0; l < n; ++l) {
+          if (!where[l]) continue;
+          const ColMap T_l = tangent_of(l);
           if (where[l] == where[k]) {
-            e.H += Jt_k * tangent[l];
+            e.H.noalias() += weight * (T_k.transpose() * T_l);
           } else if (where[l] > 0) {
-            e.Coupling(where[l] - 1, tangent[k].cols(), tangent[l].cols()) += Jt_k * tangent[l];
+            e.Coupling(where[l] - 1, T_k.cols(), T_l.cols()).noalias() +=
+                weight * (T_k.transpose() * T_l);
           }
         }
       }
     }
   }
 
+  Eigen::MatrixXd W;
   for (EliminatedBlock& e : elim) {
     if (e.couplings.empty()) continue;
-    const Eigen::MatrixXd H_inv = ScaledPseudoInverse(e.H);
+    const Eigen::MatrixXd H_inv =
+        e.H.rows() == 3 ? Eigen::MatrixXd(ScaledPseudoInverseFixed<3>(e.H)) : ScaledPseudoInverse(e.H);
     for (const auto& [i, H_ei] : e.couplings) {
-      const Eigen::MatrixXd W = H_ei.transpose() * H_inv;  // H_ie H_ee^+
+      W.noalias() = H_ei.transpose() * H_inv;  // H_ie H_ee^+
       const int oi = out->offsets[i];
-      out->b.segment(oi, H_ei.cols()) -= W * e.b;
+      out->b.segment(oi, H_ei.cols()).noalias() -= W * e.b;
       for (const auto& [j, H_ej] : e.couplings) {
-        out->H.block(oi, out->offsets[j], H_ei.cols(), H_ej.cols()) -= W * H_ej;
+        const int oj = out->offsets[j];
+        if (oj < oi) continue;
+        out->H.block(oi, oj, H_ei.cols(), H_ej.cols()).noalias() -= W * H_ej;
       }
     }
   }
-  out->H = 0.5 * (out->H + out->H.transpose()).eval();
+  for (int j = 0; j < dim; ++j) {
+    for (int i = j + 1; i < dim; ++i) out->H(i, j) = out->H(j, i);
+  }
   return true;
 }
 
