@@ -552,6 +552,15 @@ int Swf::Impl::Solve() {
   o.num_threads = 1;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
+  // Levenberg-Marquardt starts almost as Gauss-Newton. Its damping is diag(J^T J) / radius, and
+  // the window is badly scaled: the stiff IMU factors make the diagonal large while the
+  // window's common position and yaw are held only by the prior, so along those directions the
+  // Jacobi-scaled curvature is ~1e-10 of the diagonal. Ceres' default start (1e4, growing 3x
+  // per step) damped them away: the cost crept down and ~80 % of frames hit max_iterations
+  // under-converged. From 1e12 the warm-started window converges in a few steps (the default
+  // world's median frame: 2 iterations as solver.csv counts them at sigma_px = 0, 5 at 1, where
+  // the cap of 10 was hit before); a step that fails still shrinks the radius as usual.
+  o.initial_trust_region_radius = 1e12;
   // No explicit ordering: a ceres::ParameterBlockOrdering keeps each group in a
   // std::set<double*>, so the elimination order would follow heap addresses and a trial would
   // not be bit-reproducible across threads. Without one, Ceres finds the blocks to eliminate by

@@ -20,13 +20,15 @@
 /// (estimators/triangulation.h), refined by its Gauss-Newton, and enter while the window holds
 /// fewer than max_landmarks landmarks (longest tracks first) and each sighting passes the gate.
 ///
-/// Per frame: one Ceres solve (Schur-type linear solver with landmarks eliminated first, an
-/// iteration limit, one thread) on a problem kept between frames (blocks are added and removed,
-/// never rebuilt); then each pixel residual is tested against the chi-square(2) quantile of
-/// gate_probability, and a failing sighting is removed and its track ended; IMU intervals whose
-/// start bias moved far from the linearization bias are re-integrated; and the covariance of
-/// the newest state is the inverse of the window's information matrix (the normal equations at
-/// the solution with every landmark eliminated) restricted to that state.
+/// Per frame: one Ceres solve (Levenberg-Marquardt started nearly as Gauss-Newton, Schur-type
+/// linear solver with landmarks eliminated first, an iteration limit, one thread) from the
+/// previous solution and the IMU-predicted newest state, on a problem kept between frames
+/// (blocks are added and removed, never rebuilt); then each pixel residual is tested against
+/// the chi-square(2) quantile of gate_probability, and a failing sighting is removed and its
+/// track ended; IMU intervals whose start bias moved far from the linearization bias are
+/// re-integrated; and the covariance of the newest state is the inverse of the window's
+/// information matrix (the normal equations at the solution with every landmark eliminated)
+/// restricted to that state.
 ///
 /// Removing the oldest state: with marginalize, it and the landmarks anchored in it are
 /// marginalized into a new linear prior over the states they touch (Schur complement, fixed
