@@ -38,6 +38,74 @@ struct EliminatedBlock {
   }
 };
 
+/// out += w A^T B for column-major A (m x a) and B (m x b) and a column-major block `out` with
+/// outer stride `stride`: fixed-size code for the smoother's factors (m = 2 pixel residuals,
+/// m = 15 IMU, m = 3 a landmark's elimination; blocks of 3, 6 or 9, or b = 1 for a gradient),
+/// dynamic otherwise.
+template <int M, int A, int B>
+void AddWeightedProductFixed(const double* a, const double* b, double w, double* out,
+                             Eigen::Index stride) {
+  const Eigen::Map<const Eigen::Matrix<double, M, A>> Ja(a);
+  const Eigen::Map<const Eigen::Matrix<double, M, B>> Jb(b);
+  Eigen::Map<Eigen::Matrix<double, A, B>, 0, Eigen::OuterStride<>> O(out,
+                                                                     Eigen::OuterStride<>(stride));
+  O.noalias() += w * (Ja.transpose() * Jb);
+}
+
+template <int M, int A>
+bool AddWeightedProductB(int nb, const double* a, const double* b, double w, double* out,
+                         Eigen::Index stride) {
+  switch (nb) {
+    case 1: AddWeightedProductFixed<M, A, 1>(a, b, w, out, stride); return true;
+    case 3: AddWeightedProductFixed<M, A, 3>(a, b, w, out, stride); return true;
+    case 6: AddWeightedProductFixed<M, A, 6>(a, b, w, out, stride); return true;
+    case 9: AddWeightedProductFixed<M, A, 9>(a, b, w, out, stride); return true;
+    default: return false;
+  }
+}
+
+template <int M>
+bool AddWeightedProductA(int na, int nb, const double* a, const double* b, double w, double* out,
+                         Eigen::Index stride) {
+  switch (na) {
+    case 3: return AddWeightedProductB<M, 3>(nb, a, b, w, out, stride);
+    case 6: return AddWeightedProductB<M, 6>(nb, a, b, w, out, stride);
+    case 9: return AddWeightedProductB<M, 9>(nb, a, b, w, out, stride);
+    default: return false;
+  }
+}
+
+void AddWeightedProduct(int m, int na, int nb, const double* a, const double* b, double w,
+                        double* out, Eigen::Index stride) {
+  bool done = false;
+  switch (m) {
+    case 2: done = AddWeightedProductA<2>(na, nb, a, b, w, out, stride); break;
+    case 3: done = AddWeightedProductA<3>(na, nb, a, b, w, out, stride); break;
+    case 15: done = AddWeightedProductA<15>(na, nb, a, b, w, out, stride); break;
+    default: break;
+  }
+  if (done) return;
+  const Eigen::Map<const Eigen::MatrixXd> Ja(a, m, na), Jb(b, m, nb);
+  Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> O(out, na, nb, Eigen::OuterStride<>(stride));
+  O.noalias() += w * (Ja.transpose() * Jb);
+}
+
+/// The tangent Jacobian (column-major m x 6) of an ambient pose Jacobian (row-major m x 7).
+void PoseTangentJacobian(int m, const double* ambient, const double* pose, double* tangent) {
+  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
+  PoseManifold().PlusJacobian(pose, plus.data());
+  if (m == 2) {
+    Eigen::Map<Eigen::Matrix<double, 2, 6>>(tangent).noalias() =
+        Eigen::Map<const Eigen::Matrix<double, 2, 7, Eigen::RowMajor>>(ambient) * plus;
+  } else if (m == 15) {
+    Eigen::Map<Eigen::Matrix<double, 15, 6>>(tangent).noalias() =
+        Eigen::Map<const Eigen::Matrix<double, 15, 7, Eigen::RowMajor>>(ambient) * plus;
+  } else {
+    Eigen::Map<Eigen::MatrixXd>(tangent, m, 6).noalias() =
+        Eigen::Map<const RowMajor>(ambient, m, 7) * plus;
+  }
+}
+
 /// The scaled pseudo-inverse of the file comment for a fixed-size block (no heap).
 template <int N>
 Eigen::Matrix<double, N, N> ScaledPseudoInverseFixed(const Eigen::Matrix<double, N, N>& H) {
@@ -145,63 +213,64 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
     if (weight == 0.0) continue;
     for (size_t k = 0; k < n; ++k) {
       if (!where[k]) continue;
-      ColMap T(tangent.data() + tangent_offset[k], m, var[k]->TangentSize());
-      const Eigen::Map<const RowMajor> A(jacobian_ptrs[k], m, sizes[k]);
+      double* T = tangent.data() + tangent_offset[k];
       if (var[k]->is_pose) {
-        Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
-        PoseManifold().PlusJacobian(f.blocks[k], plus.data());
-        T.noalias() = A * plus;
+        PoseTangentJacobian(m, jacobian_ptrs[k], f.blocks[k], T);
       } else {
-        T = A;
+        ColMap(T, m, sizes[k]) = Eigen::Map<const RowMajor>(jacobian_ptrs[k], m, sizes[k]);
       }
     }
-    auto tangent_of = [&](size_t k) {
-      return ColMap(tangent.data() + tangent_offset[k], m, var[k]->TangentSize());
-    };
     for (size_t k = 0; k < n; ++k) {
       if (!where[k]) continue;
-      const ColMap T_k = tangent_of(k);
+      const int tk = var[k]->TangentSize();
+      const double* T_k = tangent.data() + tangent_offset[k];
       if (where[k] > 0) {
         const int ok = out->offsets[where[k] - 1];
-        out->b.segment(ok, T_k.cols()).noalias() += weight * (T_k.transpose() * r);
+        AddWeightedProduct(m, tk, 1, T_k, r.data(), weight, out->b.data() + ok, dim);
         for (size_t l = 0; l < n; ++l) {
           if (where[l] <= 0) continue;
           const int ol = out->offsets[where[l] - 1];
           if (ol < ok) continue;  // the lower triangle: its mirror (l, k) is accumulated
-          const ColMap T_l = tangent_of(l);
-          out->H.block(ok, ol, T_k.cols(), T_l.cols()).noalias() +=
-              weight * (T_k.transpose() * T_l);
+          AddWeightedProduct(m, tk, var[l]->TangentSize(), T_k, tangent.data() + tangent_offset[l],
+                             weight, &out->H(ok, ol), dim);
         }
       } else {
         EliminatedBlock& e = elim[-1 - where[k]];
-        e.b.noalias() += weight * (T_k.transpose() * r);
+        AddWeightedProduct(m, tk, 1, T_k, r.data(), weight, e.b.data(), tk);
         for (size_t l = 0; l < n; ++l) {
           if (!where[l]) continue;
-          const ColMap T_l = tangent_of(l);
+          const int tl = var[l]->TangentSize();
+          const double* T_l = tangent.data() + tangent_offset[l];
           if (where[l] == where[k]) {
-            e.H.noalias() += weight * (T_k.transpose() * T_l);
+            AddWeightedProduct(m, tk, tl, T_k, T_l, weight, e.H.data(), tk);
           } else if (where[l] > 0) {
-            e.Coupling(where[l] - 1, T_k.cols(), T_l.cols()).noalias() +=
-                weight * (T_k.transpose() * T_l);
+            AddWeightedProduct(m, tk, tl, T_k, T_l, weight, e.Coupling(where[l] - 1, tk, tl).data(),
+                               tk);
           }
         }
       }
     }
   }
 
-  Eigen::MatrixXd W;
+  // H_ij -= H_ie H_ee^+ H_ej = H_ei^T G_j with G_j = H_ee^+ H_ej, and b_i -= H_ei^T H_ee^+ b_e.
+  std::vector<Eigen::MatrixXd> G;
   for (EliminatedBlock& e : elim) {
     if (e.couplings.empty()) continue;
+    const int te = static_cast<int>(e.H.rows());
     const Eigen::MatrixXd H_inv =
-        e.H.rows() == 3 ? Eigen::MatrixXd(ScaledPseudoInverseFixed<3>(e.H)) : ScaledPseudoInverse(e.H);
-    for (const auto& [i, H_ei] : e.couplings) {
-      W.noalias() = H_ei.transpose() * H_inv;  // H_ie H_ee^+
-      const int oi = out->offsets[i];
-      out->b.segment(oi, H_ei.cols()).noalias() -= W * e.b;
-      for (const auto& [j, H_ej] : e.couplings) {
-        const int oj = out->offsets[j];
+        te == 3 ? Eigen::MatrixXd(ScaledPseudoInverseFixed<3>(e.H)) : ScaledPseudoInverse(e.H);
+    const Eigen::VectorXd g_b = H_inv * e.b;
+    G.resize(e.couplings.size());
+    for (size_t j = 0; j < e.couplings.size(); ++j) G[j].noalias() = H_inv * e.couplings[j].second;
+    for (size_t i = 0; i < e.couplings.size(); ++i) {
+      const auto& [vi, H_ei] = e.couplings[i];
+      const int oi = out->offsets[vi], ti = static_cast<int>(H_ei.cols());
+      AddWeightedProduct(te, ti, 1, H_ei.data(), g_b.data(), -1.0, out->b.data() + oi, dim);
+      for (size_t j = 0; j < e.couplings.size(); ++j) {
+        const int oj = out->offsets[e.couplings[j].first];
         if (oj < oi) continue;
-        out->H.block(oi, oj, H_ei.cols(), H_ej.cols()).noalias() -= W * H_ej;
+        AddWeightedProduct(te, ti, static_cast<int>(G[j].cols()), H_ei.data(), G[j].data(), -1.0,
+                           &out->H(oi, oj), dim);
       }
     }
   }
