@@ -106,7 +106,8 @@ struct Sighting {
 struct Landmark {
   int64_t track_id = 0;
   int64_t anchor_id = 0;
-  double inverse_depth[3] = {0, 0, 1};
+  double* inverse_depth = nullptr;  ///< (alpha, beta, rho): its slot of Impl::landmark_values_
+  int slot = -1;
   std::vector<Sighting> sightings;
 };
 
@@ -134,6 +135,7 @@ class Swf::Impl {
         std::max(1e-4, 5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
+    landmark_values_.assign(3 * static_cast<size_t>(options_.max_landmarks), 0.0);
   }
 
   void Initialize(const core::NavState& x0, const core::NavCovariance& P0);
@@ -188,6 +190,12 @@ class Swf::Impl {
   std::vector<core::ImuSample> imu_;  ///< samples from the newest state (or dropped one) on
   int64_t integrated_until_ns_ = 0;   ///< time of the newest state created
   int64_t next_state_id_ = 0;
+  /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), max_landmarks
+  /// slots in one array allocated once. Their address order is thus their slot order, which
+  /// depends only on the trial (free slots are reused last-freed first), so the solver's
+  /// ordering (Solve) is the same on any thread and heap.
+  std::vector<double> landmark_values_;
+  std::vector<int> free_slots_;  ///< back() is the next slot to use
   /// The values the last solve started from (for Swf::SolveLastWindowAgain).
   std::vector<std::pair<int64_t, std::array<double, kPoseAmbient + kMotionSize>>> start_states_;
   std::vector<std::pair<int64_t, std::array<double, 3>>> start_landmarks_;  ///< by track id
@@ -197,6 +205,8 @@ class Swf::Impl {
 
 void Swf::Impl::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
   landmarks_.clear();
+  free_slots_.clear();
+  for (int k = options_.max_landmarks - 1; k >= 0; --k) free_slots_.push_back(k);
   states_.clear();
   prior_.reset();
   prior_block_ = nullptr;
@@ -287,6 +297,7 @@ void Swf::Impl::RemoveLandmark(int64_t track_id) {
   if (it == landmarks_.end()) return;
   for (Sighting& s : it->second->sightings) RemoveResidual(s.block);
   problem_->RemoveParameterBlock(it->second->inverse_depth);
+  free_slots_.push_back(it->second->slot);
   landmarks_.erase(it);
 }
 
@@ -483,6 +494,8 @@ void Swf::Impl::TriangulateNew() {
     auto l = std::make_unique<Landmark>();
     l->track_id = track;
     l->anchor_id = pending.front().state_id;
+    double candidate[3];
+    l->inverse_depth = candidate;
     Eigen::Map<Vec3>(l->inverse_depth) = inverse_depth;
     // Every sighting must be in front and pass the gate before the landmark enters.
     bool accepted = true;
@@ -503,7 +516,11 @@ void Swf::Impl::TriangulateNew() {
         break;
       }
     }
-    if (!accepted) continue;
+    if (!accepted || free_slots_.empty()) continue;
+    l->slot = free_slots_.back();
+    free_slots_.pop_back();
+    l->inverse_depth = landmark_values_.data() + 3 * static_cast<size_t>(l->slot);
+    std::copy_n(candidate, 3, l->inverse_depth);
     problem_->AddParameterBlock(l->inverse_depth, 3);
     for (const PendingSighting& p : pending) AddSighting(l.get(), p.state_id, p.uv);
     landmarks_.emplace(track, std::move(l));
@@ -561,10 +578,23 @@ int Swf::Impl::Solve() {
   // world's median frame: 2 iterations as solver.csv counts them at sigma_px = 0, 5 at 1, where
   // the cap of 10 was hit before); a step that fails still shrinks the radius as usual.
   o.initial_trust_region_radius = 1e12;
-  // No explicit ordering: a ceres::ParameterBlockOrdering keeps each group in a
-  // std::set<double*>, so the elimination order would follow heap addresses and a trial would
-  // not be bit-reproducible across threads. Without one, Ceres finds the blocks to eliminate by
-  // its stable independent-set ordering, which depends only on the order blocks were added.
+  // Landmarks are eliminated first (group 0), then the states in window order, one group per
+  // block. A ceres::ParameterBlockOrdering keeps each group in a std::set<double*>, so within
+  // a group the order is the address order: for the landmarks that is their slot order in one
+  // array (landmark_values_), the same on any thread, and each state block has a group of its
+  // own, so the whole elimination order depends only on the trial. Without it Ceres picks the
+  // blocks to eliminate by a greedy independent set, which also took half the motion blocks:
+  // e-blocks of mixed sizes, so its generic (not the 2x3x6-specialized) Schur eliminator ran.
+  if (!landmarks_.empty()) {
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (const auto& [track, l] : landmarks_) ordering->AddElementToGroup(l->inverse_depth, 0);
+    int group = 1;
+    for (const auto& s : states_) {
+      ordering->AddElementToGroup(s->pose, group++);
+      ordering->AddElementToGroup(s->motion, group++);
+    }
+    o.linear_solver_ordering = ordering;
+  }
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);
   return summary.num_successful_steps + summary.num_unsuccessful_steps;
