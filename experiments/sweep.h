@@ -67,6 +67,21 @@ struct SweepOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// How long one estimator took over the trials of a sweep folder. timings.csv ends with one
+/// such row per estimator: setting and setting_name "all", the estimator, trial "median",
+/// then the median over its trials of wall_time_s, frames and ms_per_frame (the median of each
+/// trial's wall time per frame; trials that processed no frame are left out of that one).
+struct EstimatorTiming {
+  std::string estimator;
+  int trials = 0;                 ///< trials recorded (diverged ones included)
+  double median_trial_s = 0.0;    ///< median wall time per trial, s (NaN without trials)
+  double median_frame_ms = 0.0;   ///< median over trials of wall time per frame, ms
+  double median_frames = 0.0;     ///< median frames per trial
+
+  /// One line for a terminal, e.g. "swf: 40 trials, median 3.91 s per trial, 1.95 ms per frame".
+  std::string BriefReport() const;
+};
+
 /// What a sweep did.
 struct SweepResult {
   int units_total = 0;       ///< (setting, trial) units of this shard
@@ -79,6 +94,7 @@ struct SweepResult {
   bool interrupted = false;  ///< stopped early by `stop`
   double wall_time_s = 0.0;
   std::vector<SettingSummary> summaries;  ///< when complete and unsharded
+  std::vector<EstimatorTiming> timings;   ///< per estimator, over every trial in the folder
 
   /// A few lines for a terminal.
   std::string BriefReport() const;
@@ -97,6 +113,7 @@ struct MergeResult {
   int shards = 0;
   int units = 0;
   std::vector<SettingSummary> summaries;
+  std::vector<EstimatorTiming> timings;  ///< per estimator, over every merged trial
 
   /// A few lines for a terminal.
   std::string BriefReport() const;

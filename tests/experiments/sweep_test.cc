@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/errors.h"
@@ -143,7 +145,7 @@ TEST_F(SweepTest, RowsAreCanonicalAndCarryTheSettingParameters) {
   // Timings have the same keys, kept apart.
   const std::string timings = Slurp(Dir("a") + "/timings.csv");
   EXPECT_EQ(timings.rfind("setting,setting_name,estimator,trial,wall_time_s", 0), 0u);
-  EXPECT_EQ(std::count(timings.begin(), timings.end(), '\n'), 13);
+  EXPECT_EQ(std::count(timings.begin(), timings.end(), '\n'), 14);  // + the median row
   // The summary has one line per setting and estimator.
   const std::string summary = Slurp(Dir("a") + "/summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 4);
@@ -154,6 +156,98 @@ TEST_F(SweepTest, RowsAreCanonicalAndCarryTheSettingParameters) {
   other.seed = 1;
   RunSweep(Dir("b"), other);
   EXPECT_NE(Slurp(Dir("a") + "/trials.csv"), Slurp(Dir("b") + "/trials.csv"));
+}
+
+/// The trial rows and the median rows of a timings.csv, by estimator: (wall_time_s, ms_per_frame).
+struct TimingsFile {
+  std::map<std::string, std::vector<std::pair<double, double>>> trials;
+  std::map<std::string, std::pair<double, double>> medians;
+};
+
+TimingsFile ReadTimings(const std::string& text) {
+  TimingsFile t;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    EXPECT_EQ(f.size(), 7u) << line;
+    if (f.size() != 7) continue;
+    const std::pair<double, double> v(std::stod(f[4]), std::stod(f[6]));
+    if (f[3] == "median") {
+      EXPECT_EQ(f[0], "all");
+      EXPECT_EQ(f[1], "all");
+      EXPECT_TRUE(t.medians.emplace(f[2], v).second) << "two median rows for " << f[2];
+    } else {
+      EXPECT_TRUE(t.medians.empty()) << "a trial row after the median rows: " << line;
+      t.trials[f[2]].push_back(v);
+    }
+  }
+  return t;
+}
+
+double MedianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+TEST_F(SweepTest, TimingsEndWithEachEstimatorsMedianPerTrialAndPerFrame) {
+  SweepOptions o = Tiny();
+  o.estimators = {"ekf", "swf"};
+  o.jobs = 2;
+  const SweepResult r = RunSweep(Dir("a"), o);
+  const TimingsFile t = ReadTimings(Slurp(Dir("a") + "/timings.csv"));
+  ASSERT_EQ(r.timings.size(), 2u);
+  ASSERT_EQ(t.medians.size(), 2u);
+  const std::string report = r.BriefReport();
+  for (const EstimatorTiming& e : r.timings) {
+    SCOPED_TRACE(e.estimator);
+    ASSERT_EQ(t.trials.count(e.estimator), 1u);
+    const auto& rows = t.trials.at(e.estimator);
+    EXPECT_EQ(e.trials, 12);
+    ASSERT_EQ(rows.size(), 12u);
+    std::vector<double> trial_s, frame_ms;
+    for (const auto& [s, ms] : rows) {
+      trial_s.push_back(s);
+      frame_ms.push_back(ms);
+    }
+    // The file's numbers are rounded to text; the result's are exact.
+    EXPECT_NEAR(e.median_trial_s, MedianOf(trial_s), 1e-9 + 1e-6 * e.median_trial_s);
+    EXPECT_NEAR(e.median_frame_ms, MedianOf(frame_ms), 1e-9 + 1e-6 * e.median_frame_ms);
+    EXPECT_GT(e.median_trial_s, 0.0);
+    EXPECT_NEAR(t.medians.at(e.estimator).first, e.median_trial_s, 1e-6 * e.median_trial_s);
+    EXPECT_NEAR(t.medians.at(e.estimator).second, e.median_frame_ms, 1e-6 * e.median_frame_ms);
+    EXPECT_NE(report.find(e.BriefReport()), std::string::npos) << report;
+  }
+  EXPECT_NE(report.find("swf: 12 trials, median "), std::string::npos) << report;
+  EXPECT_NE(report.find(" ms per frame"), std::string::npos) << report;
+
+  // Shards each end with their own medians; the merge's are over every trial again.
+  std::vector<std::string> shards;
+  for (int s = 0; s < 2; ++s) {
+    SweepOptions part = o;
+    part.shard = s;
+    part.num_shards = 2;
+    const SweepResult p = RunSweep(Dir("shard" + std::to_string(s)), part);
+    ASSERT_EQ(p.timings.size(), 2u);
+    EXPECT_EQ(p.timings[0].trials, 6);
+    shards.push_back(Dir("shard" + std::to_string(s)));
+  }
+  const MergeResult merged = MergeShards(Dir("merged"), shards);
+  ASSERT_EQ(merged.timings.size(), 2u);
+  const TimingsFile m = ReadTimings(Slurp(Dir("merged") + "/timings.csv"));
+  for (const EstimatorTiming& e : merged.timings) {
+    SCOPED_TRACE(e.estimator);
+    EXPECT_EQ(e.trials, 12);
+    ASSERT_EQ(m.trials.at(e.estimator).size(), 12u);
+    std::vector<double> trial_s;
+    for (const auto& row : m.trials.at(e.estimator)) trial_s.push_back(row.first);
+    EXPECT_NEAR(e.median_trial_s, MedianOf(trial_s), 1e-9 + 1e-6 * e.median_trial_s);
+    EXPECT_NE(merged.BriefReport().find(e.BriefReport()), std::string::npos);
+  }
 }
 
 TEST_F(SweepTest, DivergedAndFailingTrialsAreRecordedAndTheSweepGoesOn) {
