@@ -49,12 +49,19 @@ void SetPose(const core::Mat3& R_sb, const core::Vec3& T_sb, double* pose);
 core::Pose GetPose(const double* pose);
 
 /// Converts a Jacobian with respect to the pose tangent (rows x 6) into the ambient one
-/// (rows x 7) at pose x, written row-major into `ambient` (Ceres' layout).
+/// (rows x 7) at pose x, written row-major into `ambient` (Ceres' layout): tangent *
+/// MinusJacobian without its zero blocks, i.e. the rotation columns through
+/// [2 (w I - [v]x)  -2 v] and the translation columns as they are (eq. minus_jac).
 template <int Rows>
 void TangentToAmbient(const Eigen::Matrix<double, Rows, 6>& tangent, const double* x,
                       double* ambient) {
+  const Eigen::Map<const core::Vec3> v(x);
+  Eigen::Matrix<double, 3, 4> Q;
+  Q.leftCols<3>() = 2.0 * (x[3] * core::Mat3::Identity() - core::Hat(v));
+  Q.col(3) = -2.0 * v;
   Eigen::Map<Eigen::Matrix<double, Rows, 7, Eigen::RowMajor>> out(ambient);
-  out = tangent * PoseManifold::MinusJacobianAt(x);
+  out.template leftCols<4>().noalias() = tangent.template leftCols<3>() * Q;
+  out.template rightCols<3>() = tangent.template rightCols<3>();
 }
 
 }  // namespace viomc::estimators::swf
