@@ -683,17 +683,29 @@ void Swf::Impl::UpdateLatest() {
   latest_.P.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (!BuildNormalEquations(AllFactors(), dense, eliminated, &eq) || !eq.H.allFinite()) return;
   // Covariance of the last 15 tangent dimensions (the newest pose and motion): the matching
-  // block of H^-1, by a Jacobi-scaled LDL^T solve.
+  // block of H^-1 after Jacobi scaling. With Hs = L L^T (L lower triangular), L^-1 is lower
+  // triangular too, so that block of Hs^-1 = L^-T L^-1 is (L_nn L_nn^T)^-1 with L_nn the last
+  // 15x15 block of L. An LDL^T solve when Hs is not numerically positive definite.
   const int dim = eq.Dim();
+  constexpr int kN = core::kNavDim;
   Eigen::VectorXd d(dim);
   for (int i = 0; i < dim; ++i) d(i) = eq.H(i, i) > 0 ? 1.0 / std::sqrt(eq.H(i, i)) : 1.0;
   const Eigen::MatrixXd Hs = d.asDiagonal() * eq.H * d.asDiagonal();
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(Hs);
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(dim, core::kNavDim);
-  E.bottomRows(core::kNavDim).setIdentity();
-  const Eigen::MatrixXd X = ldlt.solve(E);
-  const Eigen::VectorXd d_n = d.tail(core::kNavDim);
-  core::NavCovariance P = d_n.asDiagonal() * X.bottomRows(core::kNavDim) * d_n.asDiagonal();
+  core::NavCovariance X_nn;
+  const Eigen::LLT<Eigen::MatrixXd> llt(Hs);
+  if (llt.info() == Eigen::Success) {
+    const core::NavCovariance L_nn = llt.matrixLLT().bottomRightCorner<kN, kN>();
+    const core::NavCovariance L_inv =
+        L_nn.triangularView<Eigen::Lower>().solve(core::NavCovariance::Identity());
+    X_nn = L_inv.transpose() * L_inv;
+  } else {
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Hs);
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(dim, kN);
+    E.bottomRows(kN).setIdentity();
+    X_nn = ldlt.solve(E).bottomRows(kN);
+  }
+  const Eigen::VectorXd d_n = d.tail(kN);
+  const core::NavCovariance P = d_n.asDiagonal() * X_nn * d_n.asDiagonal();
   latest_.P = 0.5 * (P + P.transpose());
 }
 
