@@ -22,11 +22,9 @@ add_compile_options(-Wall -Wextra)
 if(VIOMC_SANITIZE)
   add_compile_options(-fsanitize=${VIOMC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${VIOMC_SANITIZE})
-  # Under AddressSanitizer Eigen switches to its own aligned malloc (it checks
-  # __SANITIZE_ADDRESS__), while the uninstrumented Ceres library keeps glibc's; Eigen matrices
-  # made inside Ceres and freed in viomc (ceres::GradientChecker's results) would then be freed
-  # the wrong way. glibc's malloc is 16-byte aligned on x86-64, so keep Eigen on it everywhere.
-  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # Under AddressSanitizer Eigen uses its own aligned malloc (it checks __SANITIZE_ADDRESS__), as
+  # it does with AVX below; the uninstrumented Ceres keeps glibc's. The one place where matrices
+  # cross (ceres::GradientChecker's ProbeResults) is kept on Ceres' side by the tests.
 endif()
 
 # AVX2 + FMA for the dense linear algebra when the build machine has them (x86-64-v3): the EKF's
@@ -54,6 +52,10 @@ endif()
 if(VIOMC_ISA_RESOLVED STREQUAL "avx2")
   add_compile_options(-mavx2 -mfma)
   add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  # Eigen's heap blocks still follow the AVX packet (32 bytes: its own aligned malloc, which keeps
+  # the original pointer before the block), while Ceres' come from plain malloc: a dynamic matrix
+  # must be freed on the side that allocated it. Only ceres::GradientChecker's ProbeResults cross
+  # (tests/estimators/swf_factors_test.cc deals with it).
 elseif(NOT VIOMC_ISA_RESOLVED STREQUAL "baseline")
   message(FATAL_ERROR "VIOMC_ISA must be auto, avx2 or baseline, not '${VIOMC_ISA}'")
 endif()

@@ -119,8 +119,10 @@ BinomialProportion WilsonInterval(size_t successes, size_t trials, double confid
   const double center = (k + 0.5 * z2) / (n + z2);
   const double half = z / (n + z2) * std::sqrt(k * (n - k) / n + 0.25 * z2);
   p.fraction = k / n;
-  p.lower = std::max(0.0, center - half);
-  p.upper = std::min(1.0, center + half);
+  // The score equation's roots at k = 0 and k = n are exactly 0 and 1; computed, they would be
+  // off by a rounding (with fused multiply-adds, 3e-18), so they are set.
+  p.lower = successes == 0 ? 0.0 : std::max(0.0, center - half);
+  p.upper = successes == trials ? 1.0 : std::min(1.0, center + half);
   return p;
 }
 

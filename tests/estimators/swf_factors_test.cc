@@ -107,11 +107,17 @@ TEST(PoseManifold, JacobiansMatchNumericDerivatives) {
   ceres::NumericDiffOptions numeric;
   numeric.ridders_relative_initial_step_size = 1e-4;
   ceres::GradientChecker checker(&cost, &manifolds, numeric);
-  ceres::GradientChecker::ProbeResults results;
-  if (checker.Probe(parameters.data(), relative_precision, &results)) {
-    return ::testing::AssertionSuccess() << "max relative error " << results.maximum_relative_error;
+  // ProbeResults holds Eigen matrices that Ceres allocates with plain malloc, while this build's
+  // Eigen (AVX, or AddressSanitizer) frees with its own aligned free: destroying them here would
+  // free them the wrong way (CMakeLists.txt). So the probe keeps its results inside Ceres, and
+  // only when it fails does a second probe fill a ProbeResults for the log, which is then
+  // deliberately never destroyed.
+  if (checker.Probe(parameters.data(), relative_precision, nullptr)) {
+    return ::testing::AssertionSuccess();
   }
-  return ::testing::AssertionFailure() << results.error_log;
+  auto* results = new ceres::GradientChecker::ProbeResults;  // not deleted, see above
+  checker.Probe(parameters.data(), relative_precision, results);
+  return ::testing::AssertionFailure() << results->error_log;
 }
 
 ImuPreintegration RandomPreintegration(core::RandomStream* rng, int ticks,
