@@ -1,14 +1,19 @@
 #!/usr/bin/python3
 """Markdown table of viomc_bench medians, one column per result file.
 
-usage: bench/summarize.py LABEL=results.json [LABEL=results.json ...]
+usage: bench/summarize.py LABEL=results.json[+more.json] [LABEL=... ...]
 
 Each file is `viomc_bench --benchmark_repetitions=N --benchmark_format=json` output; the table
-shows each benchmark's median over the repetitions (real time), and for BM_EkfUpdate/N the ratio
+shows each benchmark's median over the repetitions in CPU time (one thread; on a shared virtual
+machine it leaves out the time the CPU was taken away, which inflates real time), and for BM_EkfUpdate/N the ratio
 to BM_EkfUpdateFloor/N of the same file.
 """
 import json
 import sys
+
+
+# Benchmarks whose name changed, under their current name.
+RENAMED = {"BM_EkfTrial/iterations:3": "BM_EkfTrial/60/iterations:3"}
 
 
 def medians(path):
@@ -19,7 +24,8 @@ def medians(path):
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
             continue
         name = b["run_name"] if "run_name" in b else b["name"]
-        out[name] = (b["real_time"], b["time_unit"])
+        name = RENAMED.get(name, name)
+        out[name] = (b["cpu_time"], b["time_unit"])
     return out, data.get("context", {})
 
 
@@ -43,7 +49,11 @@ def main(argv):
         if not path:
             sys.stderr.write(f"{arg}: expected LABEL=results.json\n")
             return 2
-        columns.append((label, *medians(path)))
+        merged, context = {}, {}
+        for part in path.split("+"):
+            m, context = medians(part)
+            merged.update(m)
+        columns.append((label, merged, context))
     names = []
     for _, m, _ in columns:
         names += [n for n in m if n not in names]

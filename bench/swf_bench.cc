@@ -1,4 +1,4 @@
-/// The smoother's hot paths in viomc_bench (BENCHMARK_MAIN is in viomc_bench.cc):
+/// The smoother's hot paths in viomc_bench (main() is in viomc_bench.cc):
 ///
 ///   BM_Preintegrate         one IMU sample into an ImuPreintegration (deltas, covariance and
 ///                           bias Jacobians), over the samples of one 40 ms frame interval

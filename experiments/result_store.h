@@ -5,7 +5,8 @@
 ///   manifest.json               the resolved configuration, preset, seeds, version, shard
 ///   state/setting-<index>.txt   checkpoint of one setting: trials done, rows, exact sums
 ///   trials.csv                  one row per setting x estimator x trial, canonical order
-///   timings.csv                 the same keys with wall times (kept apart: not deterministic)
+///   timings.csv                 the same keys with wall times (kept apart: not deterministic),
+///                               then per estimator a row "all,all,E,median,..." of the medians
 ///   stats/<setting>.<estimator>.csv   per-frame sufficient statistics (exact integers)
 ///   summary.csv                 per setting and estimator; written once every trial is in
 ///
