@@ -161,8 +161,12 @@ TEST(SwfFactors, ImuFactorPassesTheGradientChecker) {
     Eigen::Map<Eigen::Matrix<double, 9, 1>> m_i(motion_i), m_j(motion_j);
     m_i << x_i.V_sb, x_i.b_g, x_i.b_a;
     m_j << x_j.V_sb, x_j.b_g, x_j.b_a;
+    // GradientChecker compares entry by entry relatively. Ridders' estimates of this factor's
+    // Jacobian (entries up to ~1.5e3) carry absolute errors up to ~1e-10, so its smallest
+    // nonzero entries (~1e-6, bias columns) can differ by ~1e-4 relatively (1.7e-5 was seen
+    // under another rounding); a wrong block is off by O(1).
     EXPECT_TRUE(GradientsAgree(factor, {&pose_manifold, nullptr, &pose_manifold, nullptr},
-                               {pose_i, motion_i, pose_j, motion_j}, 1e-5))
+                               {pose_i, motion_i, pose_j, motion_j}, 1e-4))
         << "trial " << trial;
   }
 }
