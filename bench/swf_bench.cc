@@ -20,34 +20,20 @@
 #include "estimators/estimator_options.h"
 #include "estimators/swf/imu_preintegration.h"
 #include "estimators/swf/swf.h"
+#include "bench/bench_world.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 
 namespace viomc {
 namespace {
 
-const simulation::World& World() {
-  static const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
-  return world;
-}
-
-simulation::TrialOptions OnePixel() {
-  simulation::TrialOptions o;
-  o.corruption.sigma_px = 1.0;
-  return o;
-}
-
-const simulation::TrialData& Trial() {
-  static const simulation::TrialData trial = simulation::MakeTrial(World(), OnePixel(), {0, 0, 0});
-  return trial;
-}
-
-estimators::SensorModel Sensors() {
-  return experiments::SensorsFor(World().options, OnePixel(), 1.0);
-}
+using bench::DefaultTrial;
+using bench::DefaultWorld;
+using bench::OnePixel;
+using bench::Sensors;
 
 void BM_Preintegrate(benchmark::State& state) {
-  const simulation::TrialData& trial = Trial();
+  const simulation::TrialData& trial = DefaultTrial();
   // The steps of the 16 samples of one frame interval, as the smoother integrates them.
   const std::vector<estimators::swf::ImuStep> steps =
       estimators::swf::StepsBetween(trial.imu.samples, 0, 16 * core::kImuPeriodNs);
@@ -64,8 +50,8 @@ BENCHMARK(BM_Preintegrate);
 
 /// Feeds the default trial to `swf` up to frame `last` (inclusive) or 40 s, whichever is first.
 void Feed(estimators::swf::Swf* swf, size_t last) {
-  const simulation::TrialData& trial = Trial();
-  swf->Initialize(simulation::GroundTruth(World(), trial.imu)[0],
+  const simulation::TrialData& trial = DefaultTrial();
+  swf->Initialize(simulation::GroundTruth(DefaultWorld(), trial.imu)[0],
                   experiments::RunOptions{}.Prior());
   const int64_t end_ns = 40'000'000'000;
   size_t frame = 0;
@@ -117,7 +103,7 @@ void BM_SwfTrial(benchmark::State& state) {
   options.swf.window_size = static_cast<int>(state.range(0));
   experiments::TrialRecord r;
   for (auto _ : state) {
-    r = experiments::RunTrial(World(), Trial(), "swf", Sensors(), options,
+    r = experiments::RunTrial(DefaultWorld(), DefaultTrial(), "swf", Sensors(), options,
                               experiments::RunOptions{});
     benchmark::DoNotOptimize(r.estimates.data());
   }

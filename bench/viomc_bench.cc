@@ -15,32 +15,17 @@
 #include "core/allocator.h"
 #include "estimators/ekf/ekf.h"
 #include "estimators/ekf/ekf_updater.h"
+#include "bench/bench_world.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 
 namespace viomc {
 namespace {
 
-const simulation::World& DefaultWorld() {
-  static const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
-  return world;
-}
-
-simulation::TrialOptions OnePixel() {
-  simulation::TrialOptions o;
-  o.corruption.sigma_px = 1.0;
-  return o;
-}
-
-const simulation::TrialData& DefaultTrial() {
-  static const simulation::TrialData trial =
-      simulation::MakeTrial(DefaultWorld(), OnePixel(), {0, 0, 0});
-  return trial;
-}
-
-estimators::SensorModel Sensors() {
-  return experiments::SensorsFor(DefaultWorld().options, OnePixel(), 1.0);
-}
+using bench::DefaultTrial;
+using bench::DefaultWorld;
+using bench::OnePixel;
+using bench::Sensors;
 
 void BM_EkfPropagate(benchmark::State& state) {
   const simulation::TrialData& trial = DefaultTrial();
