@@ -13,6 +13,7 @@
 #include "estimators/swf/pose_manifold.h"
 #include "estimators/swf/reprojection_factor.h"
 #include "tests/testing/numeric_jacobian.h"
+#include "tests/testing/random_values.h"
 
 namespace viomc::estimators::swf {
 namespace {
@@ -21,10 +22,7 @@ using core::Mat3;
 using core::Vec3;
 using testing::MatricesNear;
 using testing::NumericJacobian;
-
-Vec3 RandomVec3(core::RandomStream* rng, double scale) {
-  return scale * Vec3(rng->Normal(), rng->Normal(), rng->Normal());
-}
+using testing::RandomVec3;
 
 std::array<double, 7> RandomPose(core::RandomStream* rng) {
   std::array<double, 7> x;

@@ -10,6 +10,7 @@
 #include "core/so3.h"
 #include "estimators/swf/imu_preintegration.h"
 #include "tests/testing/numeric_jacobian.h"
+#include "tests/testing/random_values.h"
 
 namespace viomc::estimators::swf {
 namespace {
@@ -18,10 +19,7 @@ using core::Mat3;
 using core::Vec3;
 using testing::MatricesNear;
 using testing::NumericJacobian;
-
-Vec3 RandomVec3(core::RandomStream* rng, double scale) {
-  return scale * Vec3(rng->Normal(), rng->Normal(), rng->Normal());
-}
+using testing::RandomVec3;
 
 /// A smoothly varying IMU sequence of `ticks` 2.5 ms samples.
 std::vector<ImuStep> RandomSteps(core::RandomStream* rng, int ticks) {

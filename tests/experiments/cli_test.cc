@@ -10,20 +10,15 @@
 #include <sstream>
 
 #include "tests/experiments/run_viomc.h"
+#include "tests/testing/files.h"
 
 namespace viomc::experiments {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ReadText;
 using testing::RunViomc;
 using testing::TempPath;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(Cli, BadInputIsOneLineExitTwoAndNoFolder) {
   const std::string out = TempPath("bad");
@@ -76,7 +71,7 @@ TEST(Cli, RunWritesTrajectoryStatesAndMetrics) {
   const std::string out = TempPath("run_ok");
   const auto r = RunViomc("run --out " + out + " --duration 4 --sigma-px 1 --seed 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto metrics = nlohmann::json::parse(Slurp(fs::path(out) / "metrics.json"));
+  const auto metrics = nlohmann::json::parse(ReadText(fs::path(out) / "metrics.json"));
   for (const char* key : {"ate_se3_rmse", "ate_posyaw_rmse", "rpe_trans_rmse", "rpe_rot_rmse_deg",
                           "scale_factor", "nees_pose_mean", "diverged", "diverged_reason",
                           "features_in_state_mean", "gating_rejections", "wall_time_s",
@@ -86,9 +81,9 @@ TEST(Cli, RunWritesTrajectoryStatesAndMetrics) {
   EXPECT_EQ(metrics["diverged"], false);
   // One TUM line and one states.csv row per frame (4 s at 25 Hz, frame 0 included), and 15 + 120
   // covariance columns after the 17 state columns.
-  const std::string tum = Slurp(fs::path(out) / "estimate.tum");
+  const std::string tum = ReadText(fs::path(out) / "estimate.tum");
   EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 101);
-  const std::string states = Slurp(fs::path(out) / "states.csv");
+  const std::string states = ReadText(fs::path(out) / "states.csv");
   EXPECT_EQ(std::count(states.begin(), states.end(), '\n'), 102);
   const std::string header = states.substr(0, states.find('\n'));
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), 16 + 120);
@@ -111,25 +106,25 @@ TEST(Cli, SimulateIsByteIdenticalForASeedAndDiffersAcrossSeeds) {
   for (const char* file : {"groundtruth.tum", "groundtruth.csv", "imu.csv", "tracks.csv",
                            "points.csv", "camera.yaml", "imu.yaml", "excitation.json"}) {
     ASSERT_TRUE(fs::exists(fs::path(a) / file)) << file;
-    EXPECT_EQ(Slurp(fs::path(a) / file), Slurp(fs::path(b) / file)) << file;
+    EXPECT_EQ(ReadText(fs::path(a) / file), ReadText(fs::path(b) / file)) << file;
   }
-  EXPECT_NE(Slurp(fs::path(a) / "groundtruth.csv"), Slurp(fs::path(c) / "groundtruth.csv"));
-  EXPECT_NE(Slurp(fs::path(a) / "points.csv"), Slurp(fs::path(c) / "points.csv"));
+  EXPECT_NE(ReadText(fs::path(a) / "groundtruth.csv"), ReadText(fs::path(c) / "groundtruth.csv"));
+  EXPECT_NE(ReadText(fs::path(a) / "points.csv"), ReadText(fs::path(c) / "points.csv"));
   // Nothing but the scenario is left beside it (no staging folders).
   for (const auto& entry : fs::directory_iterator(fs::path(a).parent_path())) {
     EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos);
   }
   // A second run into the same, now full, folder is refused and leaves it untouched.
-  const std::string before = Slurp(fs::path(a) / "imu.csv");
+  const std::string before = ReadText(fs::path(a) / "imu.csv");
   EXPECT_EQ(RunViomc("simulate --out " + a).exit_code, 2);
-  EXPECT_EQ(Slurp(fs::path(a) / "imu.csv"), before);
+  EXPECT_EQ(ReadText(fs::path(a) / "imu.csv"), before);
   // The excitation command reads any scenario folder and agrees with excitation.json up to the
   // rounding of the attitude through the file's quaternions (~1e-16 rad, amplified by the finite
   // differences' 1/dt^2 = 1.6e5 into ~1e-10 relative at most).
   const auto r = RunViomc("excitation --scenario " + a + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto from_file = nlohmann::json::parse(r.out);
-  const auto written = nlohmann::json::parse(Slurp(fs::path(a) / "excitation.json"));
+  const auto written = nlohmann::json::parse(ReadText(fs::path(a) / "excitation.json"));
   ASSERT_EQ(from_file["signals"].size(), 4u);
   for (const auto& [name, signal] : written["signals"].items()) {
     const double w = signal["whole"], f = from_file["signals"][name]["whole"];

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/testing/files.h"
+
 #ifndef VIOMC_BINARY
 #error "VIOMC_BINARY must name the viomc executable"
 #endif
@@ -44,19 +46,14 @@ class EvalCommandTest : public ::testing::Test {
   void Write(const std::string& name, const std::string& text) const {
     std::ofstream(Path(name)) << text;
   }
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   /// Runs `viomc eval ARGS` (shell text).
   EvalRun Eval(const std::string& args) const {
     const std::string out = Path("out.txt"), err = Path("err.txt");
     const std::string command =
         std::string(VIOMC_BINARY) + " eval " + args + " > " + out + " 2> " + err + " < /dev/null";
     const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, viomc::testing::ReadText(out),
+            viomc::testing::ReadText(err)};
   }
   /// Expects exit status 2 and exactly one stderr line containing `needle`.
   void ExpectOneLineError(const std::string& args, const std::string& needle) const {

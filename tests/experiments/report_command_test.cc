@@ -11,21 +11,16 @@
 #include <vector>
 
 #include "tests/experiments/run_viomc.h"
+#include "tests/testing/files.h"
 
 namespace viomc {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ReadText;
 using testing::RunResult;
 using testing::RunViomc;
 using testing::TempPath;
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Runs a shell command; its exit status and stdout.
 RunResult Shell(const std::string& command) {
@@ -33,7 +28,7 @@ RunResult Shell(const std::string& command) {
   const int status = std::system((command + " > " + out + " 2>&1").c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Slurp(out);
+  r.out = ReadText(out);
   return r;
 }
 
@@ -88,7 +83,7 @@ TEST(ReportCommand, RefusesAnOutputFolderThatHoldsSomething) {
   const RunResult r = RunViomc("report --in " + tiny.sweep + " --out " + tiny.report);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(Lines(r.err), 1u) << r.err;
-  EXPECT_EQ(Slurp(tiny.report + "/keep.txt"), "mine\n");
+  EXPECT_EQ(ReadText(tiny.report + "/keep.txt"), "mine\n");
 }
 
 TEST(ReportCommand, TinySweepFiguresAreValidPngAndSvgAndThePageLoadsThemInChromium) {
@@ -110,7 +105,7 @@ TEST(ReportCommand, TinySweepFiguresAreValidPngAndSvgAndThePageLoadsThemInChromi
     const fs::path png = figures / (name + ".png"), svg = figures / (name + ".svg");
     ASSERT_TRUE(fs::exists(png)) << png;
     ASSERT_TRUE(fs::exists(svg)) << svg;
-    const std::string bytes = Slurp(png);
+    const std::string bytes = ReadText(png);
     ASSERT_GT(bytes.size(), 33u) << png;
     EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
     EXPECT_EQ(bytes.substr(12, 4), "IHDR") << png;
@@ -129,8 +124,8 @@ TEST(ReportCommand, TinySweepFiguresAreValidPngAndSvgAndThePageLoadsThemInChromi
   const RunResult xml = Shell(check);
   EXPECT_EQ(xml.exit_code, 0) << xml.out;
 
-  const std::string page = Slurp(fs::path(tiny.report) / "index.html");
-  const std::string markdown = Slurp(fs::path(tiny.report) / "report.md");
+  const std::string page = ReadText(fs::path(tiny.report) / "index.html");
+  const std::string markdown = ReadText(fs::path(tiny.report) / "report.md");
   for (const std::string* text : {&page, &markdown}) {
     EXPECT_NE(text->find("Findings"), std::string::npos);
     EXPECT_NE(text->find("Benchmark"), std::string::npos);
@@ -159,7 +154,7 @@ TEST(ReportCommand, TinySweepFiguresAreValidPngAndSvgAndThePageLoadsThemInChromi
        dom_file + " 2> /dev/null")
           .c_str());
   ASSERT_EQ(status, 0);
-  const std::string dom = Slurp(dom_file);
+  const std::string dom = ReadText(dom_file);
   const size_t images = [&] {
     size_t n = 0;
     for (size_t at = dom.find("<img"); at != std::string::npos; at = dom.find("<img", at + 1)) ++n;
@@ -182,8 +177,8 @@ TEST(ReportCommand, OneEstimatorAndAMissingSettingStillRenderAndSayWhatIsMissing
   ASSERT_TRUE(fs::remove(fs::path(tiny.sweep) / "state" / "setting-101.txt"));
   const RunResult r = RunViomc("report --in " + tiny.sweep + " --out " + tiny.report);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string page = Slurp(fs::path(tiny.report) / "index.html");
-  const std::string markdown = Slurp(fs::path(tiny.report) / "report.md");
+  const std::string page = ReadText(fs::path(tiny.report) / "index.html");
+  const std::string markdown = ReadText(fs::path(tiny.report) / "report.md");
   for (const std::string* text : {&page, &markdown}) {
     EXPECT_NE(text->find("What is missing"), std::string::npos);
     EXPECT_NE(text->find("tiny-drift-b0.05-a0.5: no trials"), std::string::npos);
@@ -205,7 +200,7 @@ TEST(ReportCommand, AnInterruptedSweepRendersWithTheTrialsItHas) {
   ASSERT_NE(r.out.find("rc=130"), std::string::npos) << r.out;
   const RunResult rep = RunViomc("report --in " + sweep + " --out " + report);
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
-  const std::string markdown = Slurp(fs::path(report) / "report.md");
+  const std::string markdown = ReadText(fs::path(report) / "report.md");
   EXPECT_NE(markdown.find("the sweep is incomplete"), std::string::npos) << markdown;
   EXPECT_TRUE(fs::exists(fs::path(report) / "index.html"));
 }

@@ -14,43 +14,19 @@
 #include <thread>
 
 #include "tests/experiments/run_viomc.h"
+#include "tests/testing/files.h"
 
 namespace viomc::experiments {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::AllFiles;
+using testing::DeterministicSweepFiles;
+using testing::ReadText;
 using testing::RunViomc;
 using testing::TempPath;
 
 const std::string kTiny = "sweep --preset tiny --estimators ekf --trials 4 --duration 2";
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The files that must be byte-identical between equivalent sweeps.
-std::map<std::string, std::string> Deterministic(const std::string& dir) {
-  std::map<std::string, std::string> files;
-  for (const char* name : {"manifest.json", "trials.csv", "summary.csv"}) {
-    files[name] = Slurp(fs::path(dir) / name);
-  }
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "stats")) {
-    files["stats/" + e.path().filename().string()] = Slurp(e.path());
-  }
-  return files;
-}
-
-/// Every file of a folder, for "nothing was overwritten".
-std::map<std::string, std::string> Everything(const std::string& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files[e.path().string()] = Slurp(e.path());
-  }
-  return files;
-}
 
 /// Starts `viomc ARGS...` in the background (stdout and stderr to files); returns its pid.
 pid_t Spawn(const std::vector<std::string>& args, const std::string& err_file) {
@@ -118,7 +94,7 @@ TEST(SweepCommand, BadInputIsOneLineExitTwoAndNothingOverwritten) {
   // A finished sweep: neither a new sweep nor a --resume with another configuration touches it.
   const std::string two = "sweep --preset tiny --estimators ekf --duration 2 --trials 2";
   ASSERT_EQ(RunViomc(two + " --out " + out).exit_code, 0);
-  const auto before = Everything(out);
+  const auto before = AllFiles(out);
   const std::vector<Case> refused = {
       {two + " --out " + out, "holds another sweep (add --resume"},
       {"sweep --preset tiny --estimators ekf --trials 2 --duration 3 --resume --out " + out,
@@ -136,7 +112,7 @@ TEST(SweepCommand, BadInputIsOneLineExitTwoAndNothingOverwritten) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
   }
-  EXPECT_TRUE(before == Everything(out));
+  EXPECT_TRUE(before == AllFiles(out));
 }
 
 TEST(SweepCommand, JobsShardsAndMergeGiveByteIdenticalFiles) {
@@ -148,7 +124,7 @@ TEST(SweepCommand, JobsShardsAndMergeGiveByteIdenticalFiles) {
   EXPECT_NE(r1.err.find("setting tiny-noise-p1 done: 4/12 trials"), std::string::npos) << r1.err;
   EXPECT_EQ(r1.err.find('\r'), std::string::npos);
   ASSERT_EQ(RunViomc(kTiny + " --jobs 2 --out " + two).exit_code, 0);
-  EXPECT_TRUE(Deterministic(one) == Deterministic(two));
+  EXPECT_TRUE(DeterministicSweepFiles(one) == DeterministicSweepFiles(two));
 
   std::string shards;
   std::vector<std::string> dirs;
@@ -167,7 +143,7 @@ TEST(SweepCommand, JobsShardsAndMergeGiveByteIdenticalFiles) {
   EXPECT_FALSE(fs::exists(merged));
   const auto r = RunViomc("merge --out " + merged + shards + " " + dirs[2]);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(Deterministic(one) == Deterministic(merged));
+  EXPECT_TRUE(DeterministicSweepFiles(one) == DeterministicSweepFiles(merged));
 }
 
 TEST(SweepCommand, KilledAtAnyMomentThenResumedIsByteIdentical) {
@@ -194,7 +170,8 @@ TEST(SweepCommand, KilledAtAnyMomentThenResumedIsByteIdentical) {
     }
     const auto r = RunViomc(kTiny + " --jobs 2 --checkpoint-interval 0.05 --resume --out " + dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_TRUE(Deterministic(reference) == Deterministic(dir)) << "killed at moment " << moment;
+    EXPECT_TRUE(DeterministicSweepFiles(reference) == DeterministicSweepFiles(dir))
+        << "killed at moment " << moment;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
       EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
     }
@@ -213,14 +190,14 @@ TEST(SweepCommand, CtrlCStopsAfterTheTrialsInFlightAndSaysHowToResume) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  const std::string err = Slurp(err_file);
+  const std::string err = ReadText(err_file);
   EXPECT_NE(err.find("resume with: viomc sweep"), std::string::npos) << err;
   EXPECT_NE(err.find(" --resume"), std::string::npos) << err;
   EXPECT_TRUE(fs::exists(dir + "/trials.csv"));  // what finished is written out
   EXPECT_FALSE(fs::exists(dir + "/summary.csv"));
   const auto r = RunViomc(kTiny + " --jobs 2 --resume --out " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(Deterministic(reference) == Deterministic(dir));
+  EXPECT_TRUE(DeterministicSweepFiles(reference) == DeterministicSweepFiles(dir));
 }
 
 }  // namespace

@@ -12,18 +12,14 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "tests/testing/files.h"
 
 namespace viomc::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::DeterministicSweepFiles;
+using testing::ReadText;
 
 class SweepTest : public ::testing::Test {
  protected:
@@ -48,19 +44,8 @@ class SweepTest : public ::testing::Test {
   }
   std::string Dir(const std::string& name) const { return (base_ / name).string(); }
 
-  /// The deterministic files of a sweep folder, by relative path.
-  static std::map<std::string, std::string> Files(const std::string& dir) {
-    std::map<std::string, std::string> files;
-    for (const char* name : {"manifest.json", "trials.csv", "summary.csv"}) {
-      files[name] = Slurp(fs::path(dir) / name);
-    }
-    for (const auto& e : fs::directory_iterator(fs::path(dir) / "stats")) {
-      files["stats/" + e.path().filename().string()] = Slurp(e.path());
-    }
-    return files;
-  }
   static void ExpectSameFiles(const std::string& a, const std::string& b) {
-    const auto fa = Files(a), fb = Files(b);
+    const auto fa = DeterministicSweepFiles(a), fb = DeterministicSweepFiles(b);
     ASSERT_EQ(fa.size(), fb.size());
     for (const auto& [name, content] : fa) {
       ASSERT_TRUE(fb.count(name)) << name;
@@ -129,7 +114,7 @@ TEST_F(SweepTest, ThreadsShardsAndResumeGiveByteIdenticalFiles) {
 
 TEST_F(SweepTest, RowsAreCanonicalAndCarryTheSettingParameters) {
   RunSweep(Dir("a"), Tiny());
-  std::istringstream trials(Slurp(Dir("a") + "/trials.csv"));
+  std::istringstream trials(ReadText(Dir("a") + "/trials.csv"));
   std::string line;
   std::getline(trials, line);
   EXPECT_EQ(line.rfind("setting,setting_name,sigma_px,drift_px,attribution,assumed_sigma_px,"
@@ -143,11 +128,11 @@ TEST_F(SweepTest, RowsAreCanonicalAndCarryTheSettingParameters) {
   EXPECT_EQ(rows[3].rfind("100,tiny-noise-p1,1,0,0,1,ekf,3,0,", 0), 0u);
   EXPECT_EQ(rows[11].rfind("102,tiny-attribution-e10,0,0,0.1,0.5,ekf,3,0,", 0), 0u);
   // Timings have the same keys, kept apart.
-  const std::string timings = Slurp(Dir("a") + "/timings.csv");
+  const std::string timings = ReadText(Dir("a") + "/timings.csv");
   EXPECT_EQ(timings.rfind("setting,setting_name,estimator,trial,wall_time_s", 0), 0u);
   EXPECT_EQ(std::count(timings.begin(), timings.end(), '\n'), 14);  // + the median row
   // The summary has one line per setting and estimator.
-  const std::string summary = Slurp(Dir("a") + "/summary.csv");
+  const std::string summary = ReadText(Dir("a") + "/summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 4);
   EXPECT_NE(summary.find("tail_lower"), std::string::npos);
   EXPECT_NE(summary.find("cov_norm_mean_sample"), std::string::npos);
@@ -155,7 +140,7 @@ TEST_F(SweepTest, RowsAreCanonicalAndCarryTheSettingParameters) {
   SweepOptions other = Tiny();
   other.seed = 1;
   RunSweep(Dir("b"), other);
-  EXPECT_NE(Slurp(Dir("a") + "/trials.csv"), Slurp(Dir("b") + "/trials.csv"));
+  EXPECT_NE(ReadText(Dir("a") + "/trials.csv"), ReadText(Dir("b") + "/trials.csv"));
 }
 
 /// The trial rows and the median rows of a timings.csv, by estimator: (wall_time_s, ms_per_frame).
@@ -199,7 +184,7 @@ TEST_F(SweepTest, TimingsEndWithEachEstimatorsMedianPerTrialAndPerFrame) {
   o.estimators = {"ekf", "swf"};
   o.jobs = 2;
   const SweepResult r = RunSweep(Dir("a"), o);
-  const TimingsFile t = ReadTimings(Slurp(Dir("a") + "/timings.csv"));
+  const TimingsFile t = ReadTimings(ReadText(Dir("a") + "/timings.csv"));
   ASSERT_EQ(r.timings.size(), 2u);
   ASSERT_EQ(t.medians.size(), 2u);
   const std::string report = r.BriefReport();
@@ -238,7 +223,7 @@ TEST_F(SweepTest, TimingsEndWithEachEstimatorsMedianPerTrialAndPerFrame) {
   }
   const MergeResult merged = MergeShards(Dir("merged"), shards);
   ASSERT_EQ(merged.timings.size(), 2u);
-  const TimingsFile m = ReadTimings(Slurp(Dir("merged") + "/timings.csv"));
+  const TimingsFile m = ReadTimings(ReadText(Dir("merged") + "/timings.csv"));
   for (const EstimatorTiming& e : merged.timings) {
     SCOPED_TRACE(e.estimator);
     EXPECT_EQ(e.trials, 12);
@@ -256,7 +241,7 @@ TEST_F(SweepTest, DivergedAndFailingTrialsAreRecordedAndTheSweepGoesOn) {
   const SweepResult r = RunSweep(Dir("diverged"), o);
   EXPECT_TRUE(r.complete);
   EXPECT_EQ(r.diverged, 12);
-  const std::string trials = Slurp(Dir("diverged") + "/trials.csv");
+  const std::string trials = ReadText(Dir("diverged") + "/trials.csv");
   EXPECT_NE(trials.find(",1,position error"), std::string::npos);
 
   // An assumed noise beyond what the estimator accepts (1 px x 150 > 100 px) makes the first
@@ -266,16 +251,16 @@ TEST_F(SweepTest, DivergedAndFailingTrialsAreRecordedAndTheSweepGoesOn) {
   const SweepResult b = RunSweep(Dir("failing"), bad);
   EXPECT_TRUE(b.complete);
   EXPECT_EQ(b.failed, 4);
-  const std::string failing = Slurp(Dir("failing") + "/trials.csv");
+  const std::string failing = ReadText(Dir("failing") + "/trials.csv");
   EXPECT_NE(failing.find("100,tiny-noise-p1,1,0,0,1,ekf,0,0,nan"), std::string::npos);
   EXPECT_NE(failing.find(",1,exception: "), std::string::npos);
-  const std::string summary = Slurp(Dir("failing") + "/summary.csv");
+  const std::string summary = ReadText(Dir("failing") + "/summary.csv");
   EXPECT_NE(summary.find("100,tiny-noise-p1,1,0,0,1,ekf,4,4,"), std::string::npos);
 }
 
 TEST_F(SweepTest, RefusesToOverwriteOrMixConfigurations) {
   RunSweep(Dir("a"), Tiny());
-  const auto before = Files(Dir("a"));
+  const auto before = DeterministicSweepFiles(Dir("a"));
   // Another sweep there without --resume.
   try {
     RunSweep(Dir("a"), Tiny());
@@ -298,12 +283,12 @@ TEST_F(SweepTest, RefusesToOverwriteOrMixConfigurations) {
   shard.resume = true;
   shard.num_shards = 2;
   EXPECT_THROW(RunSweep(Dir("a"), shard), core::InvalidInput);
-  EXPECT_TRUE(before == Files(Dir("a")));
+  EXPECT_TRUE(before == DeterministicSweepFiles(Dir("a")));
   // A folder holding something else.
   fs::create_directories(Dir("other"));
   std::ofstream(Dir("other") + "/notes.txt") << "mine";
   EXPECT_THROW(RunSweep(Dir("other"), Tiny()), core::InvalidInput);
-  EXPECT_EQ(Slurp(Dir("other") + "/notes.txt"), "mine");
+  EXPECT_EQ(ReadText(Dir("other") + "/notes.txt"), "mine");
 }
 
 TEST_F(SweepTest, InvalidOptionsNameTheOption) {
