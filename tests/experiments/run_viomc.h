@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "tests/testing/files.h"
 
 #ifndef VIOMC_BINARY
 #error "VIOMC_BINARY must name the viomc executable"
@@ -41,14 +41,8 @@ inline RunResult RunViomc(const std::string& args) {
   const int status = std::system(command.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  r.out = slurp(out_file);
-  r.err = slurp(err_file);
+  r.out = ReadText(out_file);
+  r.err = ReadText(err_file);
   return r;
 }
 
