@@ -16,11 +16,11 @@
 #include <map>
 #include <memory>
 
+#include "bench/bench_world.h"
 #include "core/time.h"
 #include "estimators/estimator_options.h"
 #include "estimators/swf/imu_preintegration.h"
 #include "estimators/swf/swf.h"
-#include "bench/bench_world.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 

@@ -12,10 +12,10 @@
 #include <Eigen/Core>
 #include <map>
 
+#include "bench/bench_world.h"
 #include "core/allocator.h"
 #include "estimators/ekf/ekf.h"
 #include "estimators/ekf/ekf_updater.h"
-#include "bench/bench_world.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 
