@@ -231,6 +231,24 @@ def box_panel(ax, sweep, settings, metric, experiment):
     ax.set_xlabel(xlabel)
 
 
+LOG_SPAN = 100.0  # a positive metric spanning more than this factor is drawn on a log axis
+
+
+def vertical_scale(values, metric):
+    """(scale, lo, hi) of one vertical axis holding all of values (a 1-d array).
+
+    Linear from 0 (rho: from its minimum) with 5 % padding, unless a positive metric spans more
+    than LOG_SPAN (max / smallest positive value): then "log" from min / 1.3 to max * 1.3, so that
+    settings whose errors differ by orders of magnitude (pixel noise of 0.25 px against a drift of
+    0.5 px per frame) all stay readable on the one scale."""
+    lo, hi = float(values.min()), float(values.max())
+    positive = values[values > 0]
+    if metric != "scale" and positive.size and hi / float(positive.min()) > LOG_SPAN:
+        return ("log", float(positive.min()) / 1.3, hi * 1.3)
+    pad = 0.05 * (hi - lo if hi > lo else abs(hi) or 1.0)
+    return ("linear", 0.0 if metric != "scale" else lo - pad, hi + pad)
+
+
 def shared_limits(sweep):
     """The same vertical scale per metric for the noise and drift experiments (as the paper)."""
     limits = {}
@@ -240,9 +258,7 @@ def shared_limits(sweep):
         values = np.concatenate(values) if values else np.array([])
         if values.size == 0:
             continue
-        lo, hi = float(values.min()), float(values.max())
-        pad = 0.05 * (hi - lo if hi > lo else abs(hi) or 1.0)
-        limits[metric] = (0.0 if metric != "scale" else lo - pad, hi + pad)
+        limits[metric] = vertical_scale(values, metric)
     return limits
 
 
@@ -268,7 +284,11 @@ def box_figures(sweep, out_dir, dpi, figures):
                 if experiment == "drift":
                     ax.set_title("assumed sigma = %g px" % group[0]["assumed_sigma_px"])
                 if metric in limits and experiment != "attribution":
-                    ax.set_ylim(*limits[metric])
+                    scale, lo, hi = limits[metric]
+                    ax.set_yscale(scale)
+                    ax.set_ylim(lo, hi)
+                    if scale == "log":
+                        ax.set_ylabel(METRICS[metric][1] + ", log scale")
                 if metric == "scale":
                     ax.axhline(1.0, color="grey", linewidth=0.8, linestyle=":")
             axes[0][0].legend(loc="upper left", fontsize=8)

@@ -25,3 +25,7 @@ add_dependencies(viomc_sweep_golden_test viomc)
 viomc_add_test(viomc_report_command_test SOURCES report_command_test.cc)
 target_compile_definitions(viomc_report_command_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_report_command_test viomc)
+# report.py's helpers (the vertical scale of the box plots) as Python unit tests.
+add_test(NAME ReportScript.Helpers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py
+                 ${PROJECT_SOURCE_DIR}/experiments/report/report.py)
