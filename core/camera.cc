@@ -28,7 +28,8 @@ bool PinholeCamera::IsValid(std::string* why) const {
   };
   if (!(std::isfinite(fx) && fx > 0.0 && std::isfinite(fy) && fy > 0.0))
     return fail("camera focal lengths must be finite and > 0");
-  if (!(std::isfinite(cx) && std::isfinite(cy))) return fail("camera principal point must be finite");
+  if (!(std::isfinite(cx) && std::isfinite(cy)))
+    return fail("camera principal point must be finite");
   if (width < 1 || height < 1) return fail("camera width and height must be >= 1");
   return true;
 }

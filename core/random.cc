@@ -25,9 +25,7 @@ uint64_t DeriveSeed(uint64_t master_seed, std::string_view stream_name, uint64_t
   return SplitMix64(SplitMix64(SplitMix64(master_seed ^ Fnv1a64(stream_name)) ^ setting) ^ trial);
 }
 
-double RandomStream::Uniform() {
-  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-}
+double RandomStream::Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
 double RandomStream::Normal() {
   if (has_spare_) {

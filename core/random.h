@@ -38,7 +38,7 @@ class RandomStream {
   double Uniform();
   /// Uniform in [lo, hi).
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-  /// Standard normal N(0, 1) by Marsaglia's polar method (the second value is kept for the next call).
+  /// Standard normal N(0, 1) by Marsaglia's polar method; its second value serves the next call.
   double Normal();
   /// Uniform integer in [0, n), n >= 1, without modulo bias (rejection).
   uint64_t Below(uint64_t n);

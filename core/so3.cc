@@ -74,7 +74,8 @@ Mat3 ApplyDerivative(const Vec3& phi, const Vec3& a, double f, double g, int kf,
   const Vec3 pa = phi.cross(a);
   const Vec3 ppa = phi.cross(pa);
   // d(phi x a)/dphi = -Hat(a); d(phi x (phi x a))/dphi = (phi . a) I + phi a^T - 2 a phi^T.
-  const Mat3 d_ppa = phi.dot(a) * Mat3::Identity() + phi * a.transpose() - 2.0 * a * phi.transpose();
+  const Mat3 d_ppa =
+      phi.dot(a) * Mat3::Identity() + phi * a.transpose() - 2.0 * a * phi.transpose();
   return pa * (CoefficientDerivativeOverT(t, kf) * phi.transpose()) - f * Hat(a) +
          ppa * (CoefficientDerivativeOverT(t, kg) * phi.transpose()) + g * d_ppa;
 }

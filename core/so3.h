@@ -33,7 +33,7 @@ Vec3 Log(const Mat3& R, Mat3* d_phi_d_R = nullptr);
 /// Right Jacobian Jr(phi) = I - (1 - cos t)/t^2 Phi + (t - sin t)/t^3 Phi^2.
 Mat3 RightJacobian(const Vec3& phi);
 
-/// Inverse right Jacobian Jr^-1(phi) = I + Phi/2 + (1 - (t/2) cot(t/2))/t^2 Phi^2, for |phi| < 2 pi.
+/// Inverse right Jacobian (|phi| < 2 pi): Jr^-1(phi) = I + Phi/2 + (1 - (t/2) cot(t/2))/t^2 Phi^2.
 Mat3 RightJacobianInverse(const Vec3& phi);
 
 /// Left Jacobian Jl(phi) = Jr(-phi) = sum_n Phi^n / (n+1)!  (= (1/dt) int_0^dt Exp(phi s/dt) ds).
@@ -42,8 +42,9 @@ Mat3 LeftJacobian(const Vec3& phi);
 /// Inverse left Jacobian Jl^-1(phi) = Jr^-1(-phi).
 Mat3 LeftJacobianInverse(const Vec3& phi);
 
-/// Gamma2(phi) = sum_n Phi^n / (n+2)! = I/2 + (t - sin t)/t^3 Phi + (t^2 + 2 cos t - 2)/(2 t^4) Phi^2;
-/// the double integral of Exp that exact constant-input IMU integration needs (see imu_integration.h).
+/// The double integral of Exp that exact constant-input IMU integration needs (imu_integration.h):
+///   Gamma2(phi) = sum_n Phi^n / (n+2)!
+///               = I/2 + (t - sin t)/t^3 Phi + (t^2 + 2 cos t - 2)/(2 t^4) Phi^2.
 Mat3 Gamma2(const Vec3& phi);
 
 /// d(Jl(phi) a)/d phi, the derivative of the left Jacobian applied to a fixed vector a (3x3).

@@ -19,7 +19,7 @@ struct ImuSample {
 
 /// One tracked feature in one frame.
 struct FeatureObservation {
-  int64_t track_id = 0;  ///< constant while the tracker follows the feature
+  int64_t track_id = 0;    ///< constant while the tracker follows the feature
   Vec2 uv = Vec2::Zero();  ///< pixel, px
 };
 
@@ -39,7 +39,7 @@ struct NavState {
   Vec3 b_a = Vec3::Zero();       ///< accelerometer bias, m/s^2
 };
 
-/// Dimension of the navigation error state: [dtheta (right, R <- R Exp(dtheta)), dT, dV, db_g, db_a].
+/// Navigation error-state dimension: [dtheta, dT, dV, db_g, db_a], right: R <- R Exp(dtheta).
 constexpr int kNavDim = 15;
 /// Offsets of the blocks of the navigation error state.
 enum NavBlock : int { kRot = 0, kPos = 3, kVel = 6, kBg = 9, kBa = 12 };

@@ -18,10 +18,10 @@ namespace viomc::estimators {
 /// What every estimator is told about the sensors, identically.
 struct SensorModel {
   core::PinholeCamera camera;
-  core::Pose g_bc;                          ///< camera in body, known
-  core::Vec3 gravity_s{0.0, 0.0, -9.81};    ///< m/s^2
-  core::ImuNoiseDensities imu;              ///< the IMU's noise densities
-  double assumed_sigma_px = 1.0;            ///< assumed pixel noise sigma-bar_p, px, (0, 100]
+  core::Pose g_bc;                        ///< camera in body, known
+  core::Vec3 gravity_s{0.0, 0.0, -9.81};  ///< m/s^2
+  core::ImuNoiseDensities imu;            ///< the IMU's noise densities
+  double assumed_sigma_px = 1.0;          ///< assumed pixel noise sigma-bar_p, px, (0, 100]
 
   /// True when every field is usable; otherwise says why.
   bool IsValid(std::string* why) const;
@@ -29,25 +29,25 @@ struct SensorModel {
 
 /// One frame of a smoother's solver, for solver.csv.
 struct SolverFrameLog {
-  int64_t t_ns = 0;            ///< the frame's time
-  int iterations = 0;          ///< solver iterations (successful and unsuccessful steps)
-  double solve_time_s = 0.0;   ///< wall time of the solve
-  double frame_time_s = 0.0;   ///< wall time of the whole AddFrame
-  int window_states = 0;       ///< states in the window after the frame
-  int landmarks = 0;           ///< landmarks in the window after the frame
-  int residual_blocks = 0;     ///< residual blocks of the problem after the frame
+  int64_t t_ns = 0;           ///< the frame's time
+  int iterations = 0;         ///< solver iterations (successful and unsuccessful steps)
+  double solve_time_s = 0.0;  ///< wall time of the solve
+  double frame_time_s = 0.0;  ///< wall time of the whole AddFrame
+  int window_states = 0;      ///< states in the window after the frame
+  int landmarks = 0;          ///< landmarks in the window after the frame
+  int residual_blocks = 0;    ///< residual blocks of the problem after the frame
 };
 
 /// Counters and timings of one estimator run, for the trial's record.
 struct EstimatorStats {
-  int64_t frames = 0;                 ///< frames processed
-  int features_in_state = 0;          ///< landmarks currently estimated (EKF state / SWF window)
-  double features_in_state_sum = 0;   ///< sum over frames of features_in_state (for the mean)
-  int64_t gating_rejections = 0;      ///< measurements rejected by a chi-square test
-  int64_t features_initialized = 0;   ///< landmarks that entered the state
-  double propagate_time_s = 0.0;      ///< wall time spent in AddImu
-  double update_time_s = 0.0;         ///< wall time spent in AddFrame
-  int64_t solver_iterations = 0;      ///< SWF: total solver iterations (0 for the EKF)
+  int64_t frames = 0;                ///< frames processed
+  int features_in_state = 0;         ///< landmarks currently estimated (EKF state / SWF window)
+  double features_in_state_sum = 0;  ///< sum over frames of features_in_state (for the mean)
+  int64_t gating_rejections = 0;     ///< measurements rejected by a chi-square test
+  int64_t features_initialized = 0;  ///< landmarks that entered the state
+  double propagate_time_s = 0.0;     ///< wall time spent in AddImu
+  double update_time_s = 0.0;        ///< wall time spent in AddFrame
+  int64_t solver_iterations = 0;     ///< SWF: total solver iterations (0 for the EKF)
   std::vector<SolverFrameLog> solver_log;  ///< SWF: one entry per frame (empty for the EKF)
 
   /// Mean number of features in state per frame.

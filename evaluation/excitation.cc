@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/errors.h"
@@ -254,9 +254,9 @@ std::string ExcitationReport::BriefReport() const {
   out << "minimum excitation m(f:I)        whole     windows of " << window_s
       << " s: min / median / max\n";
   for (const SignalExcitation& e : signals) {
-    out << "  " << e.name << std::string(22 - e.name.size(), ' ') << " " << std::setw(10)
-        << e.whole << "   " << e.window_min << " / " << e.window_median << " / " << e.window_max
-        << "  " << e.unit << "\n";
+    out << "  " << e.name << std::string(22 - e.name.size(), ' ') << " " << std::setw(10) << e.whole
+        << "   " << e.window_min << " / " << e.window_median << " / " << e.window_max << "  "
+        << e.unit << "\n";
   }
   return out.str();
 }

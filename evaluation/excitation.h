@@ -39,9 +39,9 @@ ExcitationSignals SignalsFromGroundTruth(const std::vector<core::NavState>& trut
 
 /// Minimum excitation of one signal over the whole interval and over sliding windows.
 struct SignalExcitation {
-  std::string name;     ///< e.g. "angular_velocity"
-  std::string unit;     ///< e.g. "rad/s"
-  double whole = 0.0;   ///< m(f : whole trajectory)
+  std::string name;    ///< e.g. "angular_velocity"
+  std::string unit;    ///< e.g. "rad/s"
+  double whole = 0.0;  ///< m(f : whole trajectory)
   Vec3 worst_direction = Vec3::Zero();
   double window_min = 0.0, window_median = 0.0, window_max = 0.0;  ///< over the windows
   std::vector<double> windows;  ///< m(f : window w) for each window
@@ -60,7 +60,6 @@ struct ExcitationReport {
 
 /// Minimum excitation over the whole trajectory and over windows of window_s seconds starting
 /// every hop_s seconds (both > 0).
-ExcitationReport AnalyzeExcitation(const ExcitationSignals& signals, double window_s,
-                                   double hop_s);
+ExcitationReport AnalyzeExcitation(const ExcitationSignals& signals, double window_s, double hop_s);
 
 }  // namespace viomc::evaluation

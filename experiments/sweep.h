@@ -73,10 +73,10 @@ struct SweepOptions {
 /// trial's wall time per frame; trials that processed no frame are left out of that one).
 struct EstimatorTiming {
   std::string estimator;
-  int trials = 0;                 ///< trials recorded (diverged ones included)
-  double median_trial_s = 0.0;    ///< median wall time per trial, s (NaN without trials)
-  double median_frame_ms = 0.0;   ///< median over trials of wall time per frame, ms
-  double median_frames = 0.0;     ///< median frames per trial
+  int trials = 0;                ///< trials recorded (diverged ones included)
+  double median_trial_s = 0.0;   ///< median wall time per trial, s (NaN without trials)
+  double median_frame_ms = 0.0;  ///< median over trials of wall time per frame, ms
+  double median_frames = 0.0;    ///< median frames per trial
 
   /// One line for a terminal, e.g. "swf: 40 trials, median 3.91 s per trial, 1.95 ms per frame".
   std::string BriefReport() const;

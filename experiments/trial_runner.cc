@@ -98,7 +98,8 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
     feed_frames_until(samples[k].t_ns);
   }
   feed_frames_until(std::numeric_limits<int64_t>::max());
-  record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   record.stats = estimator->Stats();
   return record;
 }
@@ -122,8 +123,7 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
   m.ate_se3_rmse = m.ate_posyaw_rmse = m.ate_none_rmse = m.rpe_trans_rmse = m.rpe_rot_rmse_deg =
       m.scale_factor = m.nees_pose_mean = m.nees_state_mean = m.nees_pose_in_band = nan;
   if (record.estimates.size() < 3) return m;
-  m.final_position_error_m =
-      (record.estimates.back().x.T_sb - record.truth.back().T_sb).norm();
+  m.final_position_error_m = (record.estimates.back().x.T_sb - record.truth.back().T_sb).norm();
   const bool finite = !record.diverged || record.diverged_reason.rfind("position", 0) == 0;
   if (finite) {
     evaluation::EvaluationOptions options;
@@ -134,9 +134,11 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
     m.rpe_rot_rmse_deg = se3.rpe.rotation_deg.rmse;
     m.scale_factor = se3.scale_factor;
     options.alignment.mode = evaluation::AlignmentMode::kPosYaw;
-    m.ate_posyaw_rmse = evaluation::EvaluateTrajectory(reference, estimate, options).ate.translation.rmse;
+    m.ate_posyaw_rmse =
+        evaluation::EvaluateTrajectory(reference, estimate, options).ate.translation.rmse;
     options.alignment.mode = evaluation::AlignmentMode::kNone;
-    m.ate_none_rmse = evaluation::EvaluateTrajectory(reference, estimate, options).ate.translation.rmse;
+    m.ate_none_rmse =
+        evaluation::EvaluateTrajectory(reference, estimate, options).ate.translation.rmse;
   }
   const evaluation::ChiSquareBand band{evaluation::ChiSquareQuantile(0.025, 6),
                                        evaluation::ChiSquareQuantile(0.975, 6)};
@@ -184,10 +186,11 @@ std::string TrialMetrics::ToJson() const {
 std::string TrialMetrics::BriefReport() const {
   std::ostringstream out;
   out.precision(4);
-  out << "ATE (se3) " << ate_se3_rmse << " m, ATE (posyaw) " << ate_posyaw_rmse
-      << " m, RPE (1 s) " << rpe_trans_rmse << " m / " << rpe_rot_rmse_deg << " deg\n"
+  out << "ATE (se3) " << ate_se3_rmse << " m, ATE (posyaw) " << ate_posyaw_rmse << " m, RPE (1 s) "
+      << rpe_trans_rmse << " m / " << rpe_rot_rmse_deg << " deg\n"
       << "scale factor " << scale_factor << ", mean NEES pose " << nees_pose_mean << " (6), state "
-      << nees_state_mean << " (9), " << 100.0 * nees_pose_in_band << " % of frames in the 95 % band\n"
+      << nees_state_mean << " (9), " << 100.0 * nees_pose_in_band
+      << " % of frames in the 95 % band\n"
       << "final position error " << final_position_error_m << " m, " << features_in_state_mean
       << " features in state on average, " << gating_rejections << " gated out\n"
       << frames << " frames in " << wall_time_s << " s (" << wall_time_per_frame_ms

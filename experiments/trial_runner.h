@@ -15,11 +15,11 @@ namespace viomc::experiments {
 /// How a trial is run and judged.
 struct RunOptions {
   // Prior standard deviations of the start state (every estimator starts at the truth).
-  double prior_rotation_std = 1e-3;  ///< rad, > 0
-  double prior_position_std = 1e-3;  ///< m, > 0
-  double prior_velocity_std = 1e-3;  ///< m/s, > 0
-  double prior_gyro_bias_std = 1e-4;   ///< rad/s, > 0
-  double prior_accel_bias_std = 1e-3;  ///< m/s^2, > 0
+  double prior_rotation_std = 1e-3;      ///< rad, > 0
+  double prior_position_std = 1e-3;      ///< m, > 0
+  double prior_velocity_std = 1e-3;      ///< m/s, > 0
+  double prior_gyro_bias_std = 1e-4;     ///< rad/s, > 0
+  double prior_accel_bias_std = 1e-3;    ///< m/s^2, > 0
   double divergence_position_m = 100.0;  ///< position error that marks divergence, m, > 0
 
   /// True when every field is in range; otherwise says why.
@@ -52,10 +52,10 @@ estimators::SensorModel SensorsFor(const simulation::WorldOptions& world,
 /// The per-trial metrics of SPEC.md section 6 and issue 4 (metrics.json).
 struct TrialMetrics {
   double ate_se3_rmse = 0, ate_posyaw_rmse = 0, ate_none_rmse = 0;  ///< m
-  double rpe_trans_rmse = 0;                                       ///< m, 1 s all pairs
-  double rpe_rot_rmse_deg = 0;                                     ///< deg
-  double scale_factor = 0;                                         ///< rho
-  double nees_pose_mean = 0, nees_state_mean = 0;                  ///< mean over frames
+  double rpe_trans_rmse = 0;                                        ///< m, 1 s all pairs
+  double rpe_rot_rmse_deg = 0;                                      ///< deg
+  double scale_factor = 0;                                          ///< rho
+  double nees_pose_mean = 0, nees_state_mean = 0;                   ///< mean over frames
   double nees_pose_in_band = 0;  ///< fraction of frames inside the chi-square(6) 95% band
   double final_position_error_m = 0;
   bool diverged = false;

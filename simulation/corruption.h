@@ -73,8 +73,7 @@ class Attribution final : public TrackCorruption {
 /// (seed, setting, trial). Components whose parameter is zero are left out.
 class TrackCorruptor {
  public:
-  TrackCorruptor(const CorruptionOptions& options, uint64_t seed, uint64_t setting,
-                 uint64_t trial);
+  TrackCorruptor(const CorruptionOptions& options, uint64_t seed, uint64_t setting, uint64_t trial);
   /// Applies every enabled component to one frame; frames must come in time order.
   void Apply(core::FeatureFrame* frame);
 

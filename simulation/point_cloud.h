@@ -13,9 +13,9 @@ using core::Vec3;
 
 /// Options of the point cloud; defaults are XIVO's point-cloud world.
 struct PointCloudOptions {
-  int num_points = 1000;         ///< number of points, [1, 1000000]
-  Vec3 box_min{-10, -10, -5};    ///< lower corner of the box, m
-  Vec3 box_max{10, 10, 5};       ///< upper corner of the box, m
+  int num_points = 1000;       ///< number of points, [1, 1000000]
+  Vec3 box_min{-10, -10, -5};  ///< lower corner of the box, m
+  Vec3 box_max{10, 10, 5};     ///< upper corner of the box, m
 
   /// True when the count is in range and box_min < box_max; otherwise says why.
   bool IsValid(std::string* why) const;

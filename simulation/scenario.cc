@@ -54,7 +54,11 @@ std::vector<core::NavState> GroundTruth(const World& world, const ImuData& imu) 
   std::vector<core::NavState> truth(world.trajectory.size());
   for (size_t k = 0; k < truth.size(); ++k) {
     const TrajectorySample& s = world.trajectory[k];
-    truth[k] = {s.t_ns, s.R_sb, s.T_sb, s.V_sb, k < imu.b_g.size() ? imu.b_g[k] : Vec3::Zero(),
+    truth[k] = {s.t_ns,
+                s.R_sb,
+                s.T_sb,
+                s.V_sb,
+                k < imu.b_g.size() ? imu.b_g[k] : Vec3::Zero(),
                 k < imu.b_a.size() ? imu.b_a[k] : Vec3::Zero()};
   }
   return truth;

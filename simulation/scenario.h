@@ -38,7 +38,7 @@ struct World {
   WorldOptions options;
   std::vector<TrajectorySample> trajectory;  ///< ticks 0..N
   std::vector<Vec3> points;
-  std::vector<PerfectFrame> frames;          ///< ticks 0, 16, ..., <= N
+  std::vector<PerfectFrame> frames;  ///< ticks 0, 16, ..., <= N
 };
 
 /// Simulates the world from its options (deterministic in world_seed).

@@ -34,10 +34,10 @@ std::string GroundTruthCsv(const std::vector<core::NavState>& truth) {
   out.reserve(truth.size() * 320);
   for (const core::NavState& x : truth) {
     const Eigen::Quaterniond q = Quaternion(x.R_sb);
-    AppendRow(&out, x.t_ns,
-              {x.T_sb.x(), x.T_sb.y(), x.T_sb.z(), q.x(), q.y(), q.z(), q.w(), x.V_sb.x(),
-               x.V_sb.y(), x.V_sb.z(), x.b_g.x(), x.b_g.y(), x.b_g.z(), x.b_a.x(), x.b_a.y(),
-               x.b_a.z()});
+    AppendRow(
+        &out, x.t_ns,
+        {x.T_sb.x(), x.T_sb.y(), x.T_sb.z(), q.x(), q.y(), q.z(), q.w(), x.V_sb.x(), x.V_sb.y(),
+         x.V_sb.z(), x.b_g.x(), x.b_g.y(), x.b_g.z(), x.b_a.x(), x.b_a.y(), x.b_a.z()});
   }
   return out;
 }
@@ -114,8 +114,7 @@ std::string ImuYaml(const ImuNoiseOptions& o) {
     << "  # m/s^2/sqrt(Hz)\n"
     << "accelerometer_random_walk: " << Number(o.accelerometer_random_walk)
     << "  # m/s^3/sqrt(Hz)\n"
-    << "gyroscope_noise_density: " << Number(o.gyroscope_noise_density)
-    << "  # rad/s/sqrt(Hz)\n"
+    << "gyroscope_noise_density: " << Number(o.gyroscope_noise_density) << "  # rad/s/sqrt(Hz)\n"
     << "gyroscope_random_walk: " << Number(o.gyroscope_random_walk) << "  # rad/s^2/sqrt(Hz)\n"
     << "rostopic: /imu0\n"
     << "update_rate: " << Number(static_cast<double>(core::kNsPerSecond) / core::kImuPeriodNs)
@@ -159,8 +158,7 @@ std::vector<core::NavState> ReadGroundTruthCsv(const std::string& path) {
     if (line.empty()) continue;
     const auto f = core::SplitFields(line, ',');
     if (f.size() != 17) {
-      throw core::InvalidInput(where + ": expected 17 columns, found " +
-                               std::to_string(f.size()));
+      throw core::InvalidInput(where + ": expected 17 columns, found " + std::to_string(f.size()));
     }
     double v[17];
     for (int i = 1; i < 17; ++i) v[i] = core::ParseFinite(f[i], where, "value");

@@ -26,15 +26,15 @@ using core::Vec2;
 
 /// One track's perfect observation in one frame.
 struct PerfectObservation {
-  int64_t track_id = 0;  ///< new id each time a point (re-)enters tracking
-  int point_id = 0;      ///< index into the point cloud
+  int64_t track_id = 0;    ///< new id each time a point (re-)enters tracking
+  int point_id = 0;        ///< index into the point cloud
   Vec2 uv = Vec2::Zero();  ///< pi(X_c), px
 };
 
 /// The tracker's output at one camera frame, before any corruption.
 struct PerfectFrame {
   int64_t t_ns = 0;
-  int64_t tick = 0;  ///< IMU tick of the frame (a multiple of 16)
+  int64_t tick = 0;                              ///< IMU tick of the frame (a multiple of 16)
   std::vector<PerfectObservation> observations;  ///< sorted by track id
 };
 

@@ -29,7 +29,7 @@ struct TrajectoryOptions {
   /// set to at least this much inward. The flip rule alone acts on the acceleration only, and a
   /// near-zero acceleration lets the path run metres past a wall; 0 gives the flip rule alone.
   double brake_accel = 5.0;
-  Vec3 gravity_s{0, 0, -9.81};    ///< gravity in s, m/s^2
+  Vec3 gravity_s{0, 0, -9.81};  ///< gravity in s, m/s^2
 
   /// True when every field is in range; otherwise says why.
   bool IsValid(std::string* why) const;

@@ -154,8 +154,7 @@ void Ekf::InsertFeatures(const core::FeatureFrame& f) {
       continue;
     }
     const core::Vec2& uv = uv_of_track.at(id);
-    const core::Vec3 p_c((uv.x() - cam.cx) / cam.fx, (uv.y() - cam.cy) / cam.fy,
-                         std::log(X_c.z()));
+    const core::Vec3 p_c((uv.x() - cam.cx) / cam.fx, (uv.y() - cam.cy) / cam.fy, std::log(X_c.z()));
     core::Mat3 P_c = core::Mat3::Zero();
     P_c(0, 0) = std::pow(sigma / cam.fx, 2);
     P_c(1, 1) = std::pow(sigma / cam.fy, 2);

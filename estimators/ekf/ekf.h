@@ -2,13 +2,13 @@
 ///
 /// State: IMU (R_sb, T_sb, V_sb, b_g, b_a), extrinsics g_bc (prior std 1e-5: effectively known),
 /// reference groups and up to max_features features in group coordinates (ekf_state.h).
-/// Per IMU sample: exact nominal integration and exact discrete error transition (ekf_propagator.h);
-/// only the 15 IMU rows/columns change, and the cross-covariance P_IX is brought up to date
-/// lazily, once per frame, by the product of the transitions since the last frame.
+/// Per IMU sample: exact nominal integration and exact discrete error transition
+/// (ekf_propagator.h); only the 15 IMU rows/columns change, and the cross-covariance P_IX is
+/// brought up to date lazily, once per frame, by the product of the transitions since then.
 /// Per frame: one update with every in-state feature (each gated by its own 2-dof Mahalanobis
 /// test; a rejected measurement ends its track); features whose tracks ended leave the state,
-/// empty groups with them; then tracks outside the state feed the initializer, and free slots are
-/// filled with the most confident candidates, attached to a new group cloned at this frame.
+/// empty groups with them; then tracks outside the state feed the initializer, and free slots
+/// are filled with the most confident candidates, attached to a new group cloned at this frame.
 /// Not copied from XIVO: the reference-group translation Jacobian goes into the translation
 /// columns, gravity is known (no R_sg), and process noise is discretized with dt.
 #pragma once

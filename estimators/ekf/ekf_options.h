@@ -7,24 +7,24 @@ namespace viomc::estimators::ekf {
 
 /// Options of `ekf`; reachable as --ekf.NAME and in the INI section [ekf].
 struct EkfOptions {
-  int max_features = 60;            ///< features in the state, [1, 500]
-  int max_groups = 12;              ///< reference poses in the state, [1, 200]
-  int min_insert_batch = 4;         ///< insert new features only when this many slots are free
-                                    ///< (or the state holds none), [1, max_features]
-  double gate_probability = 0.997;  ///< chi-square (2 dof) probability of the per-feature gate,
-                                    ///< (0, 1); 1 disables gating
+  int max_features = 60;               ///< features in the state, [1, 500]
+  int max_groups = 12;                 ///< reference poses in the state, [1, 200]
+  int min_insert_batch = 4;            ///< insert new features only when this many slots are free
+                                       ///< (or the state holds none), [1, max_features]
+  double gate_probability = 0.997;     ///< chi-square (2 dof) probability of the per-feature gate,
+                                       ///< (0, 1); 1 disables gating
   double extrinsics_prior_std = 1e-5;  ///< std of g_bc in the state, rad and m, (0, 1]
   // Feature initialization outside the state (triangulation + per-feature subfilter).
-  double min_parallax_deg = 1.0;       ///< two-view triangulation needs this parallax, deg, (0, 90)
-  double init_log_depth_std = 0.5;     ///< std of log depth when a subfilter starts, (0, 10]
-  double max_log_depth_std = 0.15;     ///< a candidate qualifies below this log-depth std, (0, 10]
-  int min_subfilter_updates = 2;       ///< and after this many subfilter updates, [0, 1000]
+  double min_parallax_deg = 1.0;    ///< two-view triangulation needs this parallax, deg, (0, 90)
+  double init_log_depth_std = 0.5;  ///< std of log depth when a subfilter starts, (0, 10]
+  double max_log_depth_std = 0.15;  ///< a candidate qualifies below this log-depth std, (0, 10]
+  int min_subfilter_updates = 2;    ///< and after this many subfilter updates, [0, 1000]
   /// A feature enters the state with the bearing of this frame's measurement (pixel noise only)
   /// and the subfilter's log depth, its std scaled by this factor: the subfilter held the past
   /// poses fixed, so its depth errors are correlated with the state's, [1, 100].
   double insert_log_depth_std_scale = 1.0;
-  double min_depth = 0.1;              ///< features nearer than this are not initialized, m, > 0
-  double max_depth = 100.0;            ///< nor farther than this, m, > min_depth
+  double min_depth = 0.1;    ///< features nearer than this are not initialized, m, > 0
+  double max_depth = 100.0;  ///< nor farther than this, m, > min_depth
 
   /// True when every field is in range; otherwise says why (the message starts with the option).
   bool IsValid(std::string* why) const;

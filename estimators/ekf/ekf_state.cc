@@ -112,7 +112,8 @@ void RemoveFeatures(EkfState* state, const std::vector<char>& remove) {
     Eigen::MatrixXd Q(m, m);
     for (const Run& c : runs) {
       for (const Run& r : runs) {
-        Q.block(r.to, c.to, r.length, c.length) = state->P.block(r.from, c.from, r.length, c.length);
+        Q.block(r.to, c.to, r.length, c.length) =
+            state->P.block(r.from, c.from, r.length, c.length);
       }
     }
     state->P.swap(Q);
@@ -138,9 +139,7 @@ void ApplyCorrection(EkfState* state, const Eigen::VectorXd& dx) {
   for (Feature& f : state->features) f.p += dx.segment<3>(f.index);
 }
 
-void Symmetrize(Eigen::MatrixXd* P) {
-  *P = 0.5 * (*P + P->transpose()).eval();
-}
+void Symmetrize(Eigen::MatrixXd* P) { *P = 0.5 * (*P + P->transpose()).eval(); }
 
 Vec3 FeatureInWorld(const Feature& feature, const core::Pose& g_sbr, const core::Pose& g_bc) {
   const double z = std::exp(feature.p.z());

@@ -50,7 +50,9 @@ struct EkfState {
   std::vector<Feature> features;
   Eigen::MatrixXd P;  ///< joint covariance, Dim() x Dim()
 
-  int Dim() const { return kCoreDim + kGroupDim * int(groups.size()) + kFeatureDim * int(features.size()); }
+  int Dim() const {
+    return kCoreDim + kGroupDim * int(groups.size()) + kFeatureDim * int(features.size());
+  }
   /// The group with this id, or nullptr.
   const Group* FindGroup(int64_t id) const;
 };

@@ -21,9 +21,8 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
   const int n = state_.Dim();
   const core::Pose g_sb{state_.imu.R_sb, state_.imu.T_sb};
   const double sigma2 = sensors_.assumed_sigma_px * sensors_.assumed_sigma_px;
-  const double gate = options_.gate_probability < 1.0
-                          ? -2.0 * std::log1p(-options_.gate_probability)
-                          : INFINITY;
+  const double gate =
+      options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
   std::vector<char> remove(state_.features.size(), 0);
   // Per accepted feature: the 21 state columns its measurement touches, and H on them.
   struct Row {
@@ -77,10 +76,12 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
     const int m = 2 * static_cast<int>(rows.size());
     // Every row block touches the same 12 columns (current pose [0, 6), extrinsics [15, 21)),
     // then 6 of its group and 3 of its feature. P H^T and S = H P H^T are formed block by block:
-    //   P H^T = P[:, pose] H_pose^T + P[:, ext] H_ext^T + sum_k P[:, g_k] H_g,k^T + P[:, f_k] H_f,k^T
+    //   P H^T = P[:, pose] H_pose^T + P[:, ext] H_ext^T
+    //           + sum_k (P[:, g_k] H_g,k^T + P[:, f_k] H_f,k^T)
     // (the shared part is one n x 12 x m product), never with a dense H.
     Eigen::MatrixXd H_shared(m, 12);
-    for (size_t k = 0; k < rows.size(); ++k) H_shared.middleRows<2>(2 * k) = rows[k].H.leftCols<12>();
+    for (size_t k = 0; k < rows.size(); ++k)
+      H_shared.middleRows<2>(2 * k) = rows[k].H.leftCols<12>();
     const auto& P = state_.P;
     Eigen::MatrixXd PHt(n, m);
     PHt.noalias() = P.leftCols<6>() * H_shared.leftCols<6>().transpose();

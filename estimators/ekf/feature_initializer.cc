@@ -32,8 +32,8 @@ Vec3 PointOfLogDepth(const Vec3& p, Mat3* d_X_c_d_p) {
   return {p.x() * z, p.y() * z, z};
 }
 
-FeatureInitializer::FeatureInitializer(const EkfOptions& options,
-                                       const core::PinholeCamera& camera, double sigma_px)
+FeatureInitializer::FeatureInitializer(const EkfOptions& options, const core::PinholeCamera& camera,
+                                       double sigma_px)
     : options_(options), camera_(camera), sigma_px_(sigma_px) {
   triangulation_.min_parallax_rad = options.min_parallax_deg * M_PI / 180.0;
   triangulation_.min_depth = options.min_depth;
@@ -95,8 +95,8 @@ void FeatureInitializer::Update(Candidate* c, const core::Pose& g_sc, const Vec2
   const Eigen::Matrix2d S = H * c->P * H.transpose() + R;
   const Vec2 r = uv - predicted;
   // The same 2-dof gate as the filter's.
-  const double gate = options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability)
-                                                      : INFINITY;
+  const double gate =
+      options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
   if (r.dot(S.ldlt().solve(r)) > gate) {
     ++c->rejections;
     return;

@@ -25,18 +25,17 @@ struct Candidate {
   int64_t last_frame = 0;            ///< frame counter of its newest view
   std::vector<Observation> pending;  ///< views kept until triangulation succeeds
   bool initialized = false;
-  core::Pose g_sc0;                  ///< camera pose of the first view (fixed)
+  core::Pose g_sc0;                   ///< camera pose of the first view (fixed)
   core::Vec3 p = core::Vec3::Zero();  ///< (x/z, y/z, log z) in camera 0
   core::Mat3 P = core::Mat3::Zero();  ///< its covariance
-  int updates = 0;                   ///< subfilter updates applied
-  int64_t rejections = 0;            ///< subfilter measurements gated out
+  int updates = 0;                    ///< subfilter updates applied
+  int64_t rejections = 0;             ///< subfilter measurements gated out
 };
 
 /// The candidates of every track that is not (yet) in the state.
 class FeatureInitializer {
  public:
-  FeatureInitializer(const EkfOptions& options, const core::PinholeCamera& camera,
-                     double sigma_px);
+  FeatureInitializer(const EkfOptions& options, const core::PinholeCamera& camera, double sigma_px);
 
   /// Adds one frame's views (camera pose g_sc, the EKF's estimate) of tracks not in the state;
   /// candidates missing from the frame (ended tracks) are dropped.

@@ -56,11 +56,20 @@ template <int M, int A>
 bool AddWeightedProductB(int nb, const double* a, const double* b, double w, double* out,
                          Eigen::Index stride) {
   switch (nb) {
-    case 1: AddWeightedProductFixed<M, A, 1>(a, b, w, out, stride); return true;
-    case 3: AddWeightedProductFixed<M, A, 3>(a, b, w, out, stride); return true;
-    case 6: AddWeightedProductFixed<M, A, 6>(a, b, w, out, stride); return true;
-    case 9: AddWeightedProductFixed<M, A, 9>(a, b, w, out, stride); return true;
-    default: return false;
+    case 1:
+      AddWeightedProductFixed<M, A, 1>(a, b, w, out, stride);
+      return true;
+    case 3:
+      AddWeightedProductFixed<M, A, 3>(a, b, w, out, stride);
+      return true;
+    case 6:
+      AddWeightedProductFixed<M, A, 6>(a, b, w, out, stride);
+      return true;
+    case 9:
+      AddWeightedProductFixed<M, A, 9>(a, b, w, out, stride);
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -68,10 +77,14 @@ template <int M>
 bool AddWeightedProductA(int na, int nb, const double* a, const double* b, double w, double* out,
                          Eigen::Index stride) {
   switch (na) {
-    case 3: return AddWeightedProductB<M, 3>(nb, a, b, w, out, stride);
-    case 6: return AddWeightedProductB<M, 6>(nb, a, b, w, out, stride);
-    case 9: return AddWeightedProductB<M, 9>(nb, a, b, w, out, stride);
-    default: return false;
+    case 3:
+      return AddWeightedProductB<M, 3>(nb, a, b, w, out, stride);
+    case 6:
+      return AddWeightedProductB<M, 6>(nb, a, b, w, out, stride);
+    case 9:
+      return AddWeightedProductB<M, 9>(nb, a, b, w, out, stride);
+    default:
+      return false;
   }
 }
 
@@ -79,10 +92,17 @@ void AddWeightedProduct(int m, int na, int nb, const double* a, const double* b,
                         double* out, Eigen::Index stride) {
   bool done = false;
   switch (m) {
-    case 2: done = AddWeightedProductA<2>(na, nb, a, b, w, out, stride); break;
-    case 3: done = AddWeightedProductA<3>(na, nb, a, b, w, out, stride); break;
-    case 15: done = AddWeightedProductA<15>(na, nb, a, b, w, out, stride); break;
-    default: break;
+    case 2:
+      done = AddWeightedProductA<2>(na, nb, a, b, w, out, stride);
+      break;
+    case 3:
+      done = AddWeightedProductA<3>(na, nb, a, b, w, out, stride);
+      break;
+    case 15:
+      done = AddWeightedProductA<15>(na, nb, a, b, w, out, stride);
+      break;
+    default:
+      break;
   }
   if (done) return;
   const Eigen::Map<const Eigen::MatrixXd> Ja(a, m, na), Jb(b, m, nb);
@@ -119,8 +139,8 @@ Eigen::Matrix<double, N, N> ScaledPseudoInverseFixed(const Eigen::Matrix<double,
   const double floor = kRelativeEigenvalueFloor * std::max(s.maxCoeff(), 0.0);
   Vec s_inv;
   for (int i = 0; i < N; ++i) s_inv(i) = s(i) > floor && s(i) > 0 ? 1.0 / s(i) : 0.0;
-  return d.asDiagonal() * eig.eigenvectors() * s_inv.asDiagonal() *
-         eig.eigenvectors().transpose() * d.asDiagonal();
+  return d.asDiagonal() * eig.eigenvectors() * s_inv.asDiagonal() * eig.eigenvectors().transpose() *
+         d.asDiagonal();
 }
 
 }  // namespace

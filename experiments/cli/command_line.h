@@ -12,8 +12,8 @@ namespace po = boost::program_options;
 
 /// One sub-command of `viomc`.
 struct Command {
-  const char* name;   ///< e.g. "simulate"
-  const char* brief;  ///< one line for `viomc --help`
+  const char* name;                                  ///< e.g. "simulate"
+  const char* brief;                                 ///< one line for `viomc --help`
   int (*run)(const std::vector<std::string>& args);  ///< arguments after the sub-command name
 };
 

@@ -22,7 +22,8 @@ const std::vector<Command>& Commands() {
       {"run", "one trial of one estimator: trajectory, per-frame states, metrics", &RunRun},
       {"sweep", "a preset's Monte-Carlo trials for every estimator: threaded, sharded, resumable",
        &RunSweepCommand},
-      {"merge", "combine the shard folders of one sweep into the unsharded result", &RunMergeCommand},
+      {"merge", "combine the shard folders of one sweep into the unsharded result",
+       &RunMergeCommand},
       {"report", "a sweep's box plots, estimators side by side, findings: HTML and Markdown",
        &RunReportCommand},
   };

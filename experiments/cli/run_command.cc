@@ -20,7 +20,8 @@ std::string StatesCsv(const TrialRecord& record) {
   std::string out =
       "timestamp_ns,p_x,p_y,p_z,q_x,q_y,q_z,q_w,v_x,v_y,v_z,bg_x,bg_y,bg_z,ba_x,ba_y,ba_z";
   for (int r = 0; r < core::kNavDim; ++r) {
-    for (int c = r; c < core::kNavDim; ++c) out += ",P_" + std::to_string(r) + "_" + std::to_string(c);
+    for (int c = r; c < core::kNavDim; ++c)
+      out += ",P_" + std::to_string(r) + "_" + std::to_string(c);
   }
   out += '\n';
   for (const core::NavEstimate& e : record.estimates) {
@@ -28,10 +29,10 @@ std::string StatesCsv(const TrialRecord& record) {
     q.normalize();
     if (q.w() < 0) q.coeffs() = -q.coeffs();
     core::AppendNumber(&out, static_cast<long long>(e.x.t_ns));
-    const double values[16] = {e.x.T_sb.x(), e.x.T_sb.y(), e.x.T_sb.z(), q.x(),      q.y(),
-                               q.z(),        q.w(),        e.x.V_sb.x(), e.x.V_sb.y(), e.x.V_sb.z(),
-                               e.x.b_g.x(),  e.x.b_g.y(),  e.x.b_g.z(),  e.x.b_a.x(),  e.x.b_a.y(),
-                               e.x.b_a.z()};
+    const double values[16] = {e.x.T_sb.x(), e.x.T_sb.y(), e.x.T_sb.z(), q.x(),
+                               q.y(),        q.z(),        q.w(),        e.x.V_sb.x(),
+                               e.x.V_sb.y(), e.x.V_sb.z(), e.x.b_g.x(),  e.x.b_g.y(),
+                               e.x.b_g.z(),  e.x.b_a.x(),  e.x.b_a.y(),  e.x.b_a.z()};
     for (double v : values) {
       out += ',';
       core::AppendNumber(&out, v);
@@ -106,8 +107,7 @@ int RunRun(const std::vector<std::string>& args) {
 
   const simulation::World world = simulation::MakeWorld(world_options);
   const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, key);
-  const TrialRecord record =
-      RunTrial(world, trial, estimator, sensors, estimator_options, run);
+  const TrialRecord record = RunTrial(world, trial, estimator, sensors, estimator_options, run);
   const TrialMetrics metrics = ComputeMetrics(record);
   std::vector<core::StampedPose> poses;
   for (const auto& e : record.estimates) {

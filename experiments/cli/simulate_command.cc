@@ -85,8 +85,8 @@ int RunSimulate(const std::vector<std::string>& args) {
       "seed", po::value(&seed)->default_value("0"),
       "trial seed: IMU noise and bias, track corruptions (integer >= 0)")(
       "window", po::value(&window_s)->default_value(window_s),
-      "sliding window of the excitation figures, s")(
-      "hop", po::value(&hop_s)->default_value(hop_s), "spacing of the windows' starts, s");
+      "sliding window of the excitation figures, s")("hop", po::value(&hop_s)->default_value(hop_s),
+                                                     "spacing of the windows' starts, s");
   AddWorldOptions(&desc, &world_options, &world_seed);
   AddTrialOptions(&desc, &trial_options);
   po::variables_map vm;

@@ -25,8 +25,7 @@ TEST(RandomStream, EveryKeyPartChangesTheSeed) {
 }
 
 TEST(RandomStream, DeriveSeedIsTheDocumentedChain) {
-  const uint64_t expected =
-      SplitMix64(SplitMix64(SplitMix64(5 ^ Fnv1a64("tracks")) ^ 2) ^ 9);
+  const uint64_t expected = SplitMix64(SplitMix64(SplitMix64(5 ^ Fnv1a64("tracks")) ^ 2) ^ 9);
   EXPECT_EQ(DeriveSeed(5, "tracks", 2, 9), expected);
   // FNV-1a of the empty string is the offset basis; of "a", the published test vector.
   EXPECT_EQ(Fnv1a64(""), 0xCBF29CE484222325ULL);

@@ -23,8 +23,8 @@ Vec3 RandomUnit(RandomStream* rng) {
 std::vector<Vec3> TestVectors() {
   RandomStream rng(7);
   std::vector<Vec3> out;
-  for (double angle : {0.0, 1e-12, 1e-8, 1e-5, 0.00999999, 0.01, 0.0100001, 0.2499999, 0.25, 0.2500001, 1.0, 2.0, 3.0,
-                       M_PI - 1e-3, M_PI - 1e-7}) {
+  for (double angle : {0.0, 1e-12, 1e-8, 1e-5, 0.00999999, 0.01, 0.0100001, 0.2499999, 0.25,
+                       0.2500001, 1.0, 2.0, 3.0, M_PI - 1e-3, M_PI - 1e-7}) {
     for (int i = 0; i < 4; ++i) out.push_back(angle * RandomUnit(&rng));
   }
   return out;
@@ -47,8 +47,8 @@ TEST(So3, ExpIsARotationMatchingAngleAxis) {
     EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-14);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
     const Mat3 reference = phi.norm() > 0
-        ? Eigen::AngleAxisd(phi.norm(), phi.normalized()).toRotationMatrix()
-        : Mat3::Identity();
+                               ? Eigen::AngleAxisd(phi.norm(), phi.normalized()).toRotationMatrix()
+                               : Mat3::Identity();
     EXPECT_LT((R - reference).norm(), 1e-14) << phi.transpose();
   }
 }
@@ -154,7 +154,9 @@ TEST(So3, SeriesAndClosedFormAgreeAtTheThreshold) {
 TEST(So3, AppliedJacobianDerivativesMatchNumeric) {
   const Vec3 a(0.3, -9.7, 2.0);
   for (const Vec3& phi : TestVectors()) {
-    auto jl = [&](const Eigen::VectorXd& p) -> Eigen::VectorXd { return LeftJacobian(Vec3(p)) * a; };
+    auto jl = [&](const Eigen::VectorXd& p) -> Eigen::VectorXd {
+      return LeftJacobian(Vec3(p)) * a;
+    };
     auto g2 = [&](const Eigen::VectorXd& p) -> Eigen::VectorXd { return Gamma2(Vec3(p)) * a; };
     EXPECT_TRUE(MatricesNear(LeftJacobianApplyDerivative(phi, a), NumericJacobian(jl, phi), 1e-8))
         << phi.transpose();

@@ -89,8 +89,9 @@ struct MeasurementCase {
 
 MeasurementCase RandomCase(core::RandomStream* rng) {
   MeasurementCase c;
-  c.g_bc = {core::Exp(Vec3(-M_PI / 2, 0, 0) + 0.1 * Vec3(rng->Normal(), rng->Normal(), rng->Normal())),
-            0.05 * Vec3(rng->Normal(), rng->Normal(), rng->Normal())};
+  c.g_bc = {
+      core::Exp(Vec3(-M_PI / 2, 0, 0) + 0.1 * Vec3(rng->Normal(), rng->Normal(), rng->Normal())),
+      0.05 * Vec3(rng->Normal(), rng->Normal(), rng->Normal())};
   c.g_sbr = {core::Exp(Vec3(rng->Normal(), rng->Normal(), rng->Normal())),
              Vec3(rng->Normal(), rng->Normal(), rng->Normal())};
   // The current pose: a small motion from the group pose so the point stays in view.
@@ -115,20 +116,41 @@ TEST(EkfMeasurement, JacobiansMatchNumericDerivatives) {
       g.T += d.tail<3>();
       return g;
     };
-    auto predict = [&](const Vec3& p, const core::Pose& r, const core::Pose& b, const core::Pose& e) {
+    auto predict = [&](const Vec3& p, const core::Pose& r, const core::Pose& b,
+                       const core::Pose& e) {
       core::Vec2 out;
       EXPECT_TRUE(PredictFeature(p, r, b, e, cam, &out));
       return Eigen::VectorXd(out);
     };
     const Eigen::VectorXd z6 = Eigen::VectorXd::Zero(6);
-    EXPECT_TRUE(MatricesNear(J.d_uv_d_pose, NumericJacobian([&](const Eigen::VectorXd& d) {
-      return predict(c.p, c.g_sbr, perturb(c.g_sb, d), c.g_bc); }, z6), 1e-6));
-    EXPECT_TRUE(MatricesNear(J.d_uv_d_group, NumericJacobian([&](const Eigen::VectorXd& d) {
-      return predict(c.p, perturb(c.g_sbr, d), c.g_sb, c.g_bc); }, z6), 1e-6));
-    EXPECT_TRUE(MatricesNear(J.d_uv_d_extrinsics, NumericJacobian([&](const Eigen::VectorXd& d) {
-      return predict(c.p, c.g_sbr, c.g_sb, perturb(c.g_bc, d)); }, z6), 1e-6));
-    EXPECT_TRUE(MatricesNear(J.d_uv_d_feature, NumericJacobian([&](const Eigen::VectorXd& d) {
-      return predict(c.p + Vec3(d), c.g_sbr, c.g_sb, c.g_bc); }, Eigen::VectorXd::Zero(3)), 1e-6));
+    EXPECT_TRUE(MatricesNear(J.d_uv_d_pose,
+                             NumericJacobian(
+                                 [&](const Eigen::VectorXd& d) {
+                                   return predict(c.p, c.g_sbr, perturb(c.g_sb, d), c.g_bc);
+                                 },
+                                 z6),
+                             1e-6));
+    EXPECT_TRUE(MatricesNear(J.d_uv_d_group,
+                             NumericJacobian(
+                                 [&](const Eigen::VectorXd& d) {
+                                   return predict(c.p, perturb(c.g_sbr, d), c.g_sb, c.g_bc);
+                                 },
+                                 z6),
+                             1e-6));
+    EXPECT_TRUE(MatricesNear(J.d_uv_d_extrinsics,
+                             NumericJacobian(
+                                 [&](const Eigen::VectorXd& d) {
+                                   return predict(c.p, c.g_sbr, c.g_sb, perturb(c.g_bc, d));
+                                 },
+                                 z6),
+                             1e-6));
+    EXPECT_TRUE(MatricesNear(J.d_uv_d_feature,
+                             NumericJacobian(
+                                 [&](const Eigen::VectorXd& d) {
+                                   return predict(c.p + Vec3(d), c.g_sbr, c.g_sb, c.g_bc);
+                                 },
+                                 Eigen::VectorXd::Zero(3)),
+                             1e-6));
   }
   EXPECT_GT(checked, 25);
 }
@@ -148,10 +170,17 @@ TEST(EkfInitializer, LogDepthJacobiansMatchNumeric) {
   Mat3 d_p_d_X, d_X_d_p;
   LogDepthParameters(X, &d_p_d_X);
   PointOfLogDepth(p, &d_X_d_p);
-  EXPECT_TRUE(MatricesNear(d_p_d_X, NumericJacobian([](const Eigen::VectorXd& v) -> Eigen::VectorXd {
-    return LogDepthParameters(Vec3(v)); }, X), 1e-8));
-  EXPECT_TRUE(MatricesNear(d_X_d_p, NumericJacobian([](const Eigen::VectorXd& v) -> Eigen::VectorXd {
-    return PointOfLogDepth(Vec3(v)); }, p), 1e-8));
+  EXPECT_TRUE(MatricesNear(
+      d_p_d_X,
+      NumericJacobian(
+          [](const Eigen::VectorXd& v) -> Eigen::VectorXd { return LogDepthParameters(Vec3(v)); },
+          X),
+      1e-8));
+  EXPECT_TRUE(MatricesNear(
+      d_X_d_p,
+      NumericJacobian(
+          [](const Eigen::VectorXd& v) -> Eigen::VectorXd { return PointOfLogDepth(Vec3(v)); }, p),
+      1e-8));
   EXPECT_LT((PointOfLogDepth(LogDepthParameters(X)) - X).norm(), 1e-14);
 }
 

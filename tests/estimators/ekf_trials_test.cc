@@ -77,9 +77,10 @@ TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
   const double scale = scale_sum / accuracy_trials;
   const double ate_mean = ate_sum / accuracy_trials;
   const double ate_std = std::sqrt(std::max(0.0, ate_sq / accuracy_trials - ate_mean * ate_mean));
-  std::printf("average pose NEES over %d trials: mean over time %.3f (dimension 6), %.1f %% of "
-              "frames inside the 95 %% band [%.3f, %.3f]\n",
-              kTrials, mean, 100.0 * inside / frames, band.lower, band.upper);
+  std::printf(
+      "average pose NEES over %d trials: mean over time %.3f (dimension 6), %.1f %% of "
+      "frames inside the 95 %% band [%.3f, %.3f]\n",
+      kTrials, mean, 100.0 * inside / frames, band.lower, band.upper);
   std::printf("10 trials: ATE (se3) %.4f +- %.4f m, mean scale factor %.5f\n", ate_mean, ate_std,
               scale);
   EXPECT_GT(mean, 3.0);
@@ -90,8 +91,8 @@ TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
 }
 
 TEST(EkfTrials, GrossCorruptionsNeverCrashOrEmitNaN) {
-  for (const simulation::CorruptionOptions& c :
-       {simulation::CorruptionOptions{0.0, 0.0, 0.4}, simulation::CorruptionOptions{0.0, 0.5, 0.0}}) {
+  for (const simulation::CorruptionOptions& c : {simulation::CorruptionOptions{0.0, 0.0, 0.4},
+                                                 simulation::CorruptionOptions{0.0, 0.5, 0.0}}) {
     simulation::TrialOptions o;
     o.corruption = c;
     const TrialRecord r = RunEkf(o, 3, 0.5);

@@ -1,5 +1,7 @@
 /// The EKF update (UpdateWithFrame), which forms P H^T and S from H's blocks and downdates P by
 /// a symmetric rank-m product, against the textbook update with a dense H and the Joseph form.
+#include "estimators/ekf/ekf_updater.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -8,7 +10,6 @@
 
 #include "estimators/ekf/ekf.h"
 #include "estimators/ekf/ekf_measurement.h"
-#include "estimators/ekf/ekf_updater.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 
@@ -18,7 +19,7 @@ namespace {
 struct Fixture {
   SensorModel sensors;
   EkfOptions options;
-  EkfState state;         ///< right after the update with `frame`
+  EkfState state;  ///< right after the update with `frame`
   core::FeatureFrame frame;
 };
 

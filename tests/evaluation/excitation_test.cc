@@ -31,7 +31,8 @@ TEST(MinimumExcitation, IsotropicCloudIsExcitedInEveryDirection) {
   // Many directions of equal length r: for any x, some sample is nearly orthogonal, so m ~ r.
   core::RandomStream rng(1);
   std::vector<Vec3> f;
-  for (int i = 0; i < 5000; ++i) f.push_back(2.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal()).normalized());
+  for (int i = 0; i < 5000; ++i)
+    f.push_back(2.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal()).normalized());
   const double m = MinimumExcitation(f);
   EXPECT_GT(m, 1.99);
   EXPECT_LE(m, 2.0 + 1e-12);

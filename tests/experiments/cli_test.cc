@@ -72,10 +72,10 @@ TEST(Cli, RunWritesTrajectoryStatesAndMetrics) {
   const auto r = RunViomc("run --out " + out + " --duration 4 --sigma-px 1 --seed 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto metrics = nlohmann::json::parse(ReadText(fs::path(out) / "metrics.json"));
-  for (const char* key : {"ate_se3_rmse", "ate_posyaw_rmse", "rpe_trans_rmse", "rpe_rot_rmse_deg",
-                          "scale_factor", "nees_pose_mean", "diverged", "diverged_reason",
-                          "features_in_state_mean", "gating_rejections", "wall_time_s",
-                          "wall_time_per_frame_ms"}) {
+  for (const char* key :
+       {"ate_se3_rmse", "ate_posyaw_rmse", "rpe_trans_rmse", "rpe_rot_rmse_deg", "scale_factor",
+        "nees_pose_mean", "diverged", "diverged_reason", "features_in_state_mean",
+        "gating_rejections", "wall_time_s", "wall_time_per_frame_ms"}) {
     EXPECT_TRUE(metrics.contains(key)) << key;
   }
   EXPECT_EQ(metrics["diverged"], false);

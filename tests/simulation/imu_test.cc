@@ -48,7 +48,9 @@ TEST(Imu, WhiteNoiseAndBiasWalkHaveTheDiscretizedStandardDeviations) {
   // Each sum holds 3n squares of N(0, s^2): its mean estimates s^2 with relative standard error
   // sqrt(2 / (3n)) ~ 0.5 %; allow 5 standard errors.
   const double tol = 5.0 * std::sqrt(2.0 / (3.0 * n));
-  auto check = [&](double sum, double sigma) { EXPECT_NEAR(sum / (3.0 * n) / (sigma * sigma), 1.0, tol); };
+  auto check = [&](double sum, double sigma) {
+    EXPECT_NEAR(sum / (3.0 * n) / (sigma * sigma), 1.0, tol);
+  };
   check(sum_na, o.accelerometer_noise_density / std::sqrt(dt));
   check(sum_ng, o.gyroscope_noise_density / std::sqrt(dt));
   check(sum_ba, o.accelerometer_random_walk * std::sqrt(dt));

@@ -37,8 +37,8 @@ TEST(ScenarioIo, GroundTruthRoundTripsExactly) {
     // Matrix -> quaternion -> matrix costs a few eps per entry.
     EXPECT_LT((read[k].R_sb - truth[k].R_sb).norm(), 1e-14);
   }
-  for (const char* file : {"groundtruth.tum", "imu.csv", "tracks.csv", "points.csv",
-                           "camera.yaml", "imu.yaml"}) {
+  for (const char* file :
+       {"groundtruth.tum", "imu.csv", "tracks.csv", "points.csv", "camera.yaml", "imu.yaml"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + file)) << file;
   }
   const std::string imu = core::ReadFile(dir + "/imu.csv");
@@ -61,10 +61,10 @@ TEST(ScenarioIo, MalformedGroundTruthNamesFileAndLine) {
     }
   };
   const std::string good = "0,0,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0\n";
-  expect_error(good + "2500000,0,0,0,0,0,0,1,0,0,0,0,0,0,0,0\n", "3");       // 16 columns
-  expect_error(good + "2500000,x,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0\n", "3");     // not a number
-  expect_error(good + "2500000,nan,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0\n", "3");   // NaN
-  expect_error(good + good, "3");                                             // not increasing
+  expect_error(good + "2500000,0,0,0,0,0,0,1,0,0,0,0,0,0,0,0\n", "3");      // 16 columns
+  expect_error(good + "2500000,x,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0\n", "3");    // not a number
+  expect_error(good + "2500000,nan,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0\n", "3");  // NaN
+  expect_error(good + good, "3");                                           // not increasing
 }
 
 }  // namespace

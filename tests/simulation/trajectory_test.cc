@@ -93,8 +93,8 @@ TEST(Trajectory, RotationFollowsTheSpatialAngularVelocity) {
 
 /// RK4 of R' = R Hat(w), V' = R a + g, T' = V with the tick's body inputs held: an integrator that
 /// shares nothing with core::IntegrateImuStep.
-core::Kinematics Rk4Tick(core::Kinematics x, const Vec3& w, const Vec3& a, const Vec3& g,
-                         double dt, int substeps) {
+core::Kinematics Rk4Tick(core::Kinematics x, const Vec3& w, const Vec3& a, const Vec3& g, double dt,
+                         int substeps) {
   const double h = dt / substeps;
   for (int i = 0; i < substeps; ++i) {
     auto dR = [&](const Mat3& R) { return Mat3(R * core::Hat(w)); };
@@ -137,7 +137,8 @@ TEST(Trajectory, NoiseFreeImuIntegratesToTheGroundTruth) {
   EXPECT_LT(max_pos, 1e-6);
   EXPECT_LT(max_vel, 1e-7);
   EXPECT_LT(max_rot, 1e-9);
-  std::printf("max errors over 80 s: position %.3g m, velocity %.3g m/s, rotation %.3g rad\n", max_pos, max_vel, max_rot);
+  std::printf("max errors over 80 s: position %.3g m, velocity %.3g m/s, rotation %.3g rad\n",
+              max_pos, max_vel, max_rot);
 }
 
 TEST(Trajectory, TrueImuIsTheBodyFrameInput) {

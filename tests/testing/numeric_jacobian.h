@@ -16,8 +16,9 @@ namespace viomc::testing {
 
 /// d f / d x at x by central differences along each coordinate of x (a tangent-space increment
 /// when f applies x as a perturbation, e.g. f(d) = Log(R0^T R Exp(d))).
-inline Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                       const Eigen::VectorXd& x, double h = 1e-6) {
+inline Eigen::MatrixXd NumericJacobian(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    double h = 1e-6) {
   const Eigen::VectorXd f0 = f(x);
   Eigen::MatrixXd J(f0.size(), x.size());
   for (Eigen::Index i = 0; i < x.size(); ++i) {
