@@ -22,8 +22,9 @@ bool ParseCommandLine(const std::vector<std::string>& args, const std::string& u
                       const po::options_description& options, po::variables_map* vm,
                       const po::positional_options_description* positional) {
   po::options_description generic("General");
-  generic.add_options()("help,h", "print this help and exit")(
-      "config", po::value<std::string>(), "read options from this INI file (key = value)");
+  auto add_generic = generic.add_options();
+  add_generic("help,h", "print this help and exit");
+  add_generic("config", po::value<std::string>(), "read options from this INI file (key = value)");
   po::options_description all;
   all.add(generic).add(options);
   try {

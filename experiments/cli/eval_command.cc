@@ -48,22 +48,23 @@ int RunEval(const std::vector<std::string>& args) {
   evaluation::EvaluationOptions options;
   bool json = false;
   po::options_description desc("viomc eval");
-  desc.add_options()("groundtruth", po::value(&groundtruth), "reference TUM file")(
-      "estimate", po::value(&estimate), "estimated TUM file")(
-      "align", po::value(&align)->default_value(align), "alignment: none, se3, sim3 or posyaw")(
-      "n-align", po::value(&options.alignment.n_align)->default_value(-1),
-      "align on the first N matched poses only (-1 = all)")(
-      "delta", po::value(&options.rpe.delta)->default_value(1.0), "RPE pair distance")(
-      "rpe-delta", po::value<double>(), "the same as --delta")(
-      "delta-unit", po::value(&delta_unit)->default_value(delta_unit),
-      "unit of --delta: f (frames), s (seconds) or m (metres of path)")(
-      "delta-tolerance", po::value(&options.rpe.relative_tolerance)->default_value(0.1),
-      "accepted relative deviation from --delta for s and m, [0, 1)")(
-      "pairs-from-reference", po::bool_switch(&options.rpe.pairs_from_reference),
-      "measure the path for -u m on the ground truth instead of the estimate")(
-      "max-diff", po::value(&options.association.max_diff_s)->default_value(0.01),
-      "largest time difference of matched stamps, s")(
-      "json", po::bool_switch(&json), "print one JSON object instead of the summary");
+  auto add = desc.add_options();
+  add("groundtruth", po::value(&groundtruth), "reference TUM file");
+  add("estimate", po::value(&estimate), "estimated TUM file");
+  add("align", po::value(&align)->default_value(align), "alignment: none, se3, sim3 or posyaw");
+  add("n-align", po::value(&options.alignment.n_align)->default_value(-1),
+      "align on the first N matched poses only (-1 = all)");
+  add("delta", po::value(&options.rpe.delta)->default_value(1.0), "RPE pair distance");
+  add("rpe-delta", po::value<double>(), "the same as --delta");
+  add("delta-unit", po::value(&delta_unit)->default_value(delta_unit),
+      "unit of --delta: f (frames), s (seconds) or m (metres of path)");
+  add("delta-tolerance", po::value(&options.rpe.relative_tolerance)->default_value(0.1),
+      "accepted relative deviation from --delta for s and m, [0, 1)");
+  add("pairs-from-reference", po::bool_switch(&options.rpe.pairs_from_reference),
+      "measure the path for -u m on the ground truth instead of the estimate");
+  add("max-diff", po::value(&options.association.max_diff_s)->default_value(0.01),
+      "largest time difference of matched stamps, s");
+  add("json", po::bool_switch(&json), "print one JSON object instead of the summary");
   po::variables_map vm;
   if (!ParseCommandLine(args,
                         "usage: viomc eval --groundtruth A.tum --estimate B.tum [--align se3] "

@@ -12,10 +12,11 @@ int RunExcitation(const std::vector<std::string>& args) {
   double window_s = 2.0, hop_s = 1.0;
   bool json = false;
   po::options_description desc("viomc excitation");
-  desc.add_options()("scenario", po::value(&scenario), "scenario folder (reads groundtruth.csv)")(
-      "window", po::value(&window_s)->default_value(window_s), "sliding window length, s")(
-      "hop", po::value(&hop_s)->default_value(hop_s), "spacing of the windows' starts, s")(
-      "json", po::bool_switch(&json), "print excitation.json's content instead of the table");
+  auto add = desc.add_options();
+  add("scenario", po::value(&scenario), "scenario folder (reads groundtruth.csv)");
+  add("window", po::value(&window_s)->default_value(window_s), "sliding window length, s");
+  add("hop", po::value(&hop_s)->default_value(hop_s), "spacing of the windows' starts, s");
+  add("json", po::bool_switch(&json), "print excitation.json's content instead of the table");
   po::variables_map vm;
   if (!ParseCommandLine(args, "usage: viomc excitation --scenario DIR [--window SEC --hop SEC]",
                         desc, &vm)) {

@@ -10,8 +10,9 @@ int RunMergeCommand(const std::vector<std::string>& args) {
   std::string out_dir;
   std::vector<std::string> shards;
   po::options_description desc("viomc merge");
-  desc.add_options()("out", po::value(&out_dir), "the merged sweep folder to create")(
-      "shards", po::value(&shards)->multitoken(), "the shard folders (also given positionally)");
+  auto add = desc.add_options();
+  add("out", po::value(&out_dir), "the merged sweep folder to create");
+  add("shards", po::value(&shards)->multitoken(), "the shard folders (also given positionally)");
   po::positional_options_description positional;
   positional.add("shards", -1);
   po::variables_map vm;

@@ -269,12 +269,13 @@ int RunProgram(const std::vector<std::string>& argv) {
 int RunReportCommand(const std::vector<std::string>& args) {
   ReportOptions options;
   po::options_description desc("viomc report");
-  desc.add_options()("in", po::value(&options.in_dir), "the sweep folder to report on")(
-      "out", po::value(&options.out_dir), "the report folder to create (must not exist)")(
-      "python", po::value(&options.python)->default_value(options.python),
-      "the Python interpreter with matplotlib (Debian's)")(
-      "dpi", po::value(&options.dpi)->default_value(options.dpi), "PNG resolution")(
-      "trajectory-points",
+  auto add = desc.add_options();
+  add("in", po::value(&options.in_dir), "the sweep folder to report on");
+  add("out", po::value(&options.out_dir), "the report folder to create (must not exist)");
+  add("python", po::value(&options.python)->default_value(options.python),
+      "the Python interpreter with matplotlib (Debian's)");
+  add("dpi", po::value(&options.dpi)->default_value(options.dpi), "PNG resolution");
+  add("trajectory-points",
       po::value(&options.trajectory_points)->default_value(options.trajectory_points),
       "samples of the ground-truth path in the trajectory figure");
   po::variables_map vm;

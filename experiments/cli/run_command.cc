@@ -75,11 +75,12 @@ int RunRun(const std::vector<std::string>& args) {
   std::string out_dir, world_seed, seed, estimator = "ekf";
   double assumed_sigma_px = 1.0;
   po::options_description desc("viomc run");
-  desc.add_options()("estimator", po::value(&estimator)->default_value(estimator),
-                     "estimator to run (ekf or swf)")(
-      "out", po::value(&out_dir), "folder to create for estimate.tum, states.csv, metrics.json")(
-      "seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)")(
-      "assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
+  auto add = desc.add_options();
+  add("estimator", po::value(&estimator)->default_value(estimator),
+      "estimator to run (ekf or swf)");
+  add("out", po::value(&out_dir), "folder to create for estimate.tum, states.csv, metrics.json");
+  add("seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)");
+  add("assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
       "pixel noise std the estimator assumes, px");
   AddWorldOptions(&desc, &world_options, &world_seed);
   AddTrialOptions(&desc, &trial_options);

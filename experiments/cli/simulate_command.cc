@@ -81,12 +81,13 @@ int RunSimulate(const std::vector<std::string>& args) {
   std::string out_dir, world_seed, seed;
   double window_s = 2.0, hop_s = 1.0;
   po::options_description desc("viomc simulate");
-  desc.add_options()("out", po::value(&out_dir), "scenario folder to create (must not hold files)")(
-      "seed", po::value(&seed)->default_value("0"),
-      "trial seed: IMU noise and bias, track corruptions (integer >= 0)")(
-      "window", po::value(&window_s)->default_value(window_s),
-      "sliding window of the excitation figures, s")("hop", po::value(&hop_s)->default_value(hop_s),
-                                                     "spacing of the windows' starts, s");
+  auto add = desc.add_options();
+  add("out", po::value(&out_dir), "scenario folder to create (must not hold files)");
+  add("seed", po::value(&seed)->default_value("0"),
+      "trial seed: IMU noise and bias, track corruptions (integer >= 0)");
+  add("window", po::value(&window_s)->default_value(window_s),
+      "sliding window of the excitation figures, s");
+  add("hop", po::value(&hop_s)->default_value(hop_s), "spacing of the windows' starts, s");
   AddWorldOptions(&desc, &world_options, &world_seed);
   AddTrialOptions(&desc, &trial_options);
   po::variables_map vm;

@@ -112,24 +112,24 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   for (const std::string& e : estimators::EstimatorNames()) {
     all_estimators += (all_estimators.empty() ? "" : ",") + e;
   }
-  desc.add_options()("preset", po::value(&options.preset),
-                     ("the settings to run: " + presets).c_str())(
-      "estimators", po::value(&estimators)->default_value(all_estimators),
-      "comma-separated estimators to run on every trial")(
-      "trials", po::value(&options.trials)->default_value(0),
-      "trials per setting, >= 2 (0: the preset's default)")(
-      "jobs", po::value(&options.jobs)->default_value(1), "worker threads, >= 1")(
-      "out", po::value(&out_dir), "the sweep folder (created, or continued with --resume)")(
-      "seed", po::value(&seed)->default_value("0"), "master seed of the trials (integer >= 0)")(
-      "shard", po::value(&options.shard)->default_value(0), "run shard i of --num-shards, 0-based")(
-      "num-shards", po::value(&options.num_shards)->default_value(1),
-      "split the trials in n shards")("resume", po::bool_switch(&options.resume),
-                                      "continue the sweep already in --out")(
-      "assumed-sigma-scale", po::value(&options.assumed_sigma_scale)->default_value(1.0),
-      "multiplies every setting's assumed pixel noise (1: as the preset says)")(
-      "checkpoint-interval", po::value(&options.checkpoint_interval_s)->default_value(5.0),
-      "seconds between checkpoints")(
-      "progress", po::value(&progress)->default_value(progress),
+  auto add = desc.add_options();
+  add("preset", po::value(&options.preset), ("the settings to run: " + presets).c_str());
+  add("estimators", po::value(&estimators)->default_value(all_estimators),
+      "comma-separated estimators to run on every trial");
+  add("trials", po::value(&options.trials)->default_value(0),
+      "trials per setting, >= 2 (0: the preset's default)");
+  add("jobs", po::value(&options.jobs)->default_value(1), "worker threads, >= 1");
+  add("out", po::value(&out_dir), "the sweep folder (created, or continued with --resume)");
+  add("seed", po::value(&seed)->default_value("0"), "master seed of the trials (integer >= 0)");
+  add("shard", po::value(&options.shard)->default_value(0), "run shard i of --num-shards, 0-based");
+  add("num-shards", po::value(&options.num_shards)->default_value(1),
+      "split the trials in n shards");
+  add("resume", po::bool_switch(&options.resume), "continue the sweep already in --out");
+  add("assumed-sigma-scale", po::value(&options.assumed_sigma_scale)->default_value(1.0),
+      "multiplies every setting's assumed pixel noise (1: as the preset says)");
+  add("checkpoint-interval", po::value(&options.checkpoint_interval_s)->default_value(5.0),
+      "seconds between checkpoints");
+  add("progress", po::value(&progress)->default_value(progress),
       "auto (a bar on a terminal, lines in a log), bar, lines or quiet");
   AddWorldOptions(&desc, &options.world, &world_seed);
   AddTrialOptions(&desc, &options.trial);
