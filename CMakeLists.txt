@@ -55,7 +55,7 @@ if(VIOMC_ISA_RESOLVED STREQUAL "avx2")
   # Eigen's heap blocks still follow the AVX packet (32 bytes: its own aligned malloc, which keeps
   # the original pointer before the block), while Ceres' come from plain malloc: a dynamic matrix
   # must be freed on the side that allocated it. Only ceres::GradientChecker's ProbeResults cross
-  # (tests/estimators/swf_factors_test.cc deals with it).
+  # (tests/estimators/factors/factor_testing.h deals with it).
 elseif(NOT VIOMC_ISA_RESOLVED STREQUAL "baseline")
   message(FATAL_ERROR "VIOMC_ISA must be auto, avx2 or baseline, not '${VIOMC_ISA}'")
 endif()

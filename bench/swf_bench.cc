@@ -19,7 +19,7 @@
 #include "bench/bench_world.h"
 #include "core/time.h"
 #include "estimators/estimator_options.h"
-#include "estimators/swf/imu_preintegration.h"
+#include "estimators/factors/imu_preintegration.h"
 #include "estimators/swf/swf.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
@@ -35,11 +35,11 @@ using bench::Sensors;
 void BM_Preintegrate(benchmark::State& state) {
   const simulation::TrialData& trial = DefaultTrial();
   // The steps of the 16 samples of one frame interval, as the smoother integrates them.
-  const std::vector<estimators::swf::ImuStep> steps =
-      estimators::swf::StepsBetween(trial.imu.samples, 0, 16 * core::kImuPeriodNs);
+  const std::vector<estimators::factors::ImuStep> steps =
+      estimators::factors::StepsBetween(trial.imu.samples, 0, 16 * core::kImuPeriodNs);
   const estimators::SensorModel sensors = Sensors();
   for (auto _ : state) {
-    estimators::swf::ImuPreintegration p(core::Vec3::Zero(), core::Vec3::Zero(), sensors.imu);
+    estimators::factors::ImuPreintegration p(core::Vec3::Zero(), core::Vec3::Zero(), sensors.imu);
     p.Integrate(steps);
     benchmark::DoNotOptimize(p.covariance().data());
   }

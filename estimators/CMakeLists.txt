@@ -8,11 +8,13 @@ add_library(viomc_estimators
   ekf/ekf_state.cc
   ekf/ekf_updater.cc
   ekf/feature_initializer.cc
-  swf/imu_factor.cc
-  swf/imu_preintegration.cc
-  swf/marginalization.cc
-  swf/pose_manifold.cc
-  swf/reprojection_factor.cc
+  factors/imu_factor.cc
+  factors/imu_preintegration.cc
+  factors/normal_equations.cc
+  factors/pose_manifold.cc
+  factors/prior_factor.cc
+  factors/reprojection_factor.cc
+  factors/schur_complement.cc
   swf/swf.cc
 )
 find_package(Ceres REQUIRED)

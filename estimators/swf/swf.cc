@@ -16,11 +16,13 @@
 
 #include "core/time.h"
 #include "core/validation.h"
-#include "estimators/swf/imu_factor.h"
-#include "estimators/swf/imu_preintegration.h"
-#include "estimators/swf/marginalization.h"
-#include "estimators/swf/pose_manifold.h"
-#include "estimators/swf/reprojection_factor.h"
+#include "estimators/factors/imu_factor.h"
+#include "estimators/factors/imu_preintegration.h"
+#include "estimators/factors/normal_equations.h"
+#include "estimators/factors/pose_manifold.h"
+#include "estimators/factors/prior_factor.h"
+#include "estimators/factors/reprojection_factor.h"
+#include "estimators/factors/schur_complement.h"
 #include "estimators/triangulation.h"
 
 namespace viomc::estimators::swf {
@@ -58,6 +60,24 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using core::Vec2;
 using core::Vec3;
+using factors::AnchorReprojectionFactor;
+using factors::BuildNormalEquations;
+using factors::FactorRef;
+using factors::GetPose;
+using factors::ImuFactor;
+using factors::ImuPreintegration;
+using factors::ImuStep;
+using factors::kMotionSize;
+using factors::kPoseAmbient;
+using factors::NormalEquations;
+using factors::PoseManifold;
+using factors::PriorFactor;
+using factors::ReprojectionFactor;
+using factors::ScaledPseudoInverse;
+using factors::SchurComplement;
+using factors::SetPose;
+using factors::StepsBetween;
+using factors::Variable;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();

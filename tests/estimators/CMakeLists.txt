@@ -3,10 +3,14 @@ viomc_add_test(viomc_triangulation_test SOURCES triangulation_test.cc LIBS viomc
 viomc_add_test(viomc_ekf_test SOURCES ekf_jacobians_test.cc LIBS viomc_estimators)
 viomc_add_test(viomc_ekf_trials_test SOURCES ekf_trials_test.cc LIBS viomc_experiments)
 viomc_add_test(viomc_ekf_updater_test SOURCES ekf_updater_test.cc LIBS viomc_experiments)
-viomc_add_test(viomc_swf_factors_test SOURCES swf_factors_test.cc LIBS viomc_estimators)
-viomc_add_test(viomc_swf_preintegration_test SOURCES swf_preintegration_test.cc
+# The shared factor-graph parts (estimators/factors/).
+viomc_add_test(viomc_factors_test
+               SOURCES factors/pose_manifold_test.cc factors/imu_factor_test.cc
+                       factors/reprojection_factor_test.cc factors/prior_factor_test.cc
                LIBS viomc_estimators)
-viomc_add_test(viomc_swf_marginalization_test SOURCES swf_marginalization_test.cc
+viomc_add_test(viomc_imu_preintegration_test SOURCES factors/imu_preintegration_test.cc
+               LIBS viomc_estimators)
+viomc_add_test(viomc_marginalization_test SOURCES factors/marginalization_test.cc
                LIBS viomc_estimators)
 # The smoother on whole trials (factory + trial runner) and `viomc run --estimator swf`.
 viomc_add_test(viomc_swf_trial_test SOURCES swf_trial_test.cc LIBS viomc_experiments)

@@ -1,8 +1,8 @@
-#include "estimators/swf/reprojection_factor.h"
+#include "estimators/factors/reprojection_factor.h"
 
-#include "estimators/swf/pose_manifold.h"
+#include "estimators/factors/pose_manifold.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 using core::Mat3;
 using core::Vec3;
@@ -72,4 +72,4 @@ bool AnchorReprojectionFactor::Evaluate(double const* const* parameters, double*
   return true;
 }
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

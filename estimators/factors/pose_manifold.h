@@ -1,4 +1,4 @@
-/// The pose manifold of the smoother: a body pose g_sb stored as 7 numbers (a unit Hamilton
+/// The pose manifold of the factor graphs: a body pose g_sb stored as 7 numbers (a unit Hamilton
 /// quaternion q_sb in Eigen's x, y, z, w order, then T_sb) with a 6-dof right perturbation.
 ///
 ///   Plus (eq. pose_plus):   (q, T) [+] (d_theta, d_T) = (q * q(Exp(d_theta)), T + d_T)
@@ -10,7 +10,7 @@
 /// Jacobians at x = (q, T), q = (v, w) with v the vector part:
 ///   PlusJacobian  (7x6) = [ 0.5 (w I + [v]x)   0 ;  -0.5 v^T   0 ;  0   I ]     (eq. plus_jac)
 ///   MinusJacobian (6x7) = [ 2 (w I - [v]x)  -2 v   0 ;  0  0  I ]            (eq. minus_jac)
-/// and MinusJacobian * PlusJacobian = I for a unit q. Cost functions of the smoother compute
+/// and MinusJacobian * PlusJacobian = I for a unit q. The cost functions here compute
 /// their Jacobians in the tangent space and report J_ambient = J_tangent * MinusJacobian, so
 /// that J_ambient * PlusJacobian = J_tangent (what Ceres uses).
 #pragma once
@@ -21,7 +21,7 @@
 
 #include "core/so3.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 /// Ambient and tangent sizes of a pose block.
 constexpr int kPoseAmbient = 7;
@@ -64,4 +64,4 @@ void TangentToAmbient(const Eigen::Matrix<double, Rows, 6>& tangent, const doubl
   out.template rightCols<3>() = tangent.template rightCols<3>();
 }
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

@@ -1,11 +1,11 @@
-#include "estimators/swf/imu_factor.h"
+#include "estimators/factors/imu_factor.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 
-#include "estimators/swf/pose_manifold.h"
+#include "estimators/factors/pose_manifold.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 using core::Mat3;
 using core::Vec3;
@@ -98,4 +98,4 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

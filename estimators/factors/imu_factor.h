@@ -1,4 +1,4 @@
-/// The IMU factor between consecutive window states i and j: the preintegrated measurement
+/// The IMU factor between consecutive states i and j: the preintegrated measurement
 /// (imu_preintegration.h) and the bias random walk, in one 15-dof residual.
 ///
 /// Parameters: pose_i (q_sb, T_sb; 7), motion_i (V_sb, b_g, b_a; 9), pose_j, motion_j. With the
@@ -26,9 +26,9 @@
 
 #include <Eigen/Core>
 
-#include "estimators/swf/imu_preintegration.h"
+#include "estimators/factors/imu_preintegration.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 using Mat15 = Eigen::Matrix<double, 15, 15>;
 
@@ -54,4 +54,4 @@ class ImuFactor final : public ceres::SizedCostFunction<15, 7, 9, 7, 9> {
 /// The 15x15 covariance of the unwhitened residual of ImuFactor for this preintegration.
 Mat15 ImuResidualCovariance(const ImuPreintegration& preintegration);
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

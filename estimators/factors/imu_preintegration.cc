@@ -1,8 +1,8 @@
-#include "estimators/swf/imu_preintegration.h"
+#include "estimators/factors/imu_preintegration.h"
 
 #include "core/time.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 using core::Mat3;
 using core::Vec3;
@@ -106,4 +106,4 @@ core::NavState ImuPreintegration::Predict(const core::NavState& x_i, const Vec3&
   return x_j;
 }
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

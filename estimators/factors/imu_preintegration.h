@@ -37,7 +37,7 @@
 #include "core/so3.h"
 #include "core/types.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
@@ -99,4 +99,4 @@ class ImuPreintegration {
   Eigen::Matrix<double, 9, 6> bias_jacobian_ = Eigen::Matrix<double, 9, 6>::Zero();
 };
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

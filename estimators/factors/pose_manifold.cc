@@ -1,9 +1,9 @@
-#include "estimators/swf/pose_manifold.h"
+#include "estimators/factors/pose_manifold.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 using core::Mat3;
 using core::Vec3;
@@ -89,4 +89,4 @@ core::Pose GetPose(const double* pose) {
   return g;
 }
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

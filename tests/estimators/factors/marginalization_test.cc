@@ -1,6 +1,7 @@
-/// Marginalization of the smoother on a small visual-inertial problem: the prior equals the
-/// Schur complement of the full information matrix (computed by Ceres' own Problem::Evaluate),
-/// and a window with the prior gives the newest state of the full batch problem.
+/// Marginalization (normal equations, Schur complement, linear prior) on a small visual-inertial
+/// problem: the prior equals the Schur complement of the full information matrix (computed by
+/// Ceres' own Problem::Evaluate), and a window with the prior gives the newest state of the full
+/// batch problem.
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
@@ -11,15 +12,17 @@
 #include "core/imu_integration.h"
 #include "core/random.h"
 #include "core/so3.h"
-#include "estimators/swf/imu_factor.h"
-#include "estimators/swf/imu_preintegration.h"
-#include "estimators/swf/marginalization.h"
-#include "estimators/swf/pose_manifold.h"
-#include "estimators/swf/reprojection_factor.h"
+#include "estimators/factors/imu_factor.h"
+#include "estimators/factors/imu_preintegration.h"
+#include "estimators/factors/normal_equations.h"
+#include "estimators/factors/pose_manifold.h"
+#include "estimators/factors/prior_factor.h"
+#include "estimators/factors/reprojection_factor.h"
+#include "estimators/factors/schur_complement.h"
 #include "estimators/triangulation.h"
 #include "tests/testing/numeric_jacobian.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 namespace {
 
 using core::Mat3;
@@ -198,7 +201,7 @@ void InformationOf(ceres::Problem* problem, const std::vector<double*>& blocks, 
   *b = J.transpose() * r;
 }
 
-TEST(SwfMarginalization, PriorIsTheSchurComplementOfTheFullInformation) {
+TEST(Marginalization, PriorIsTheSchurComplementOfTheFullInformation) {
   SmallProblem sp;
   // Full information over [state 0, landmarks of state 0 | kept], from Ceres.
   std::vector<double*> order = {sp.pose[0], sp.motion[0]};
@@ -244,7 +247,7 @@ ceres::Solver::Options TightOptions() {
   return o;
 }
 
-TEST(SwfMarginalization, WindowWithPriorGivesTheBatchNewestState) {
+TEST(Marginalization, WindowWithPriorGivesTheBatchNewestState) {
   SmallProblem sp;
   auto full = sp.MakeProblem(sp.factors);
   ceres::Solver::Summary summary;
@@ -280,4 +283,4 @@ TEST(SwfMarginalization, WindowWithPriorGivesTheBatchNewestState) {
 }
 
 }  // namespace
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

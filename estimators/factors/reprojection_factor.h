@@ -1,4 +1,5 @@
-/// Pixel residuals of an inverse-depth landmark anchored in the camera of its first window frame.
+/// Pixel residuals of an inverse-depth landmark anchored in the camera of one frame (in the
+/// smoother, the landmark's first window frame).
 ///
 /// Landmark l = (alpha, beta, rho): the point (alpha, beta, 1) / rho in the anchor camera a, as in
 /// estimators/triangulation.h. Body poses g_a = (R_a, T_a) of the anchor and g_i of the observing
@@ -26,7 +27,7 @@
 #include "core/camera.h"
 #include "core/so3.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 /// The residual of a sighting in a frame other than the anchor: parameters pose_a (7),
 /// pose_i (7), landmark (3).
@@ -60,4 +61,4 @@ class AnchorReprojectionFactor final : public ceres::SizedCostFunction<2, 3> {
   const core::PinholeCamera* camera_;
 };
 
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

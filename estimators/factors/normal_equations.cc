@@ -1,27 +1,16 @@
-#include "estimators/swf/marginalization.h"
+#include "estimators/factors/normal_equations.h"
 
-#include <Eigen/Eigenvalues>
-#include <cmath>
+#include <algorithm>
 #include <unordered_map>
 
-#include "core/so3.h"
-#include "estimators/swf/pose_manifold.h"
+#include "estimators/factors/pose_manifold.h"
+#include "estimators/factors/schur_complement.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 
 namespace {
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-/// Relative eigenvalue threshold of the scaled pseudo-inverse and of the prior's square root.
-constexpr double kRelativeEigenvalueFloor = 1e-10;
-
-/// Jacobi scaling D = diag(H)^-1/2 (1 where the diagonal is not positive).
-Eigen::VectorXd JacobiScaling(const Eigen::MatrixXd& H) {
-  Eigen::VectorXd d(H.rows());
-  for (Eigen::Index i = 0; i < H.rows(); ++i) d(i) = H(i, i) > 0 ? 1.0 / std::sqrt(H(i, i)) : 1.0;
-  return d;
-}
 
 /// One eliminated variable's accumulated blocks: H_ee, b_e and the couplings H_ed.
 struct EliminatedBlock {
@@ -126,37 +115,7 @@ void PoseTangentJacobian(int m, const double* ambient, const double* pose, doubl
   }
 }
 
-/// The scaled pseudo-inverse of the file comment for a fixed-size block (no heap).
-template <int N>
-Eigen::Matrix<double, N, N> ScaledPseudoInverseFixed(const Eigen::Matrix<double, N, N>& H) {
-  using Vec = Eigen::Matrix<double, N, 1>;
-  using Mat = Eigen::Matrix<double, N, N>;
-  Vec d;
-  for (int i = 0; i < N; ++i) d(i) = H(i, i) > 0 ? 1.0 / std::sqrt(H(i, i)) : 1.0;
-  const Mat Hs = d.asDiagonal() * H * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (Hs + Hs.transpose()));
-  const Vec& s = eig.eigenvalues();
-  const double floor = kRelativeEigenvalueFloor * std::max(s.maxCoeff(), 0.0);
-  Vec s_inv;
-  for (int i = 0; i < N; ++i) s_inv(i) = s(i) > floor && s(i) > 0 ? 1.0 / s(i) : 0.0;
-  return d.asDiagonal() * eig.eigenvectors() * s_inv.asDiagonal() * eig.eigenvectors().transpose() *
-         d.asDiagonal();
-}
-
 }  // namespace
-
-Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& H) {
-  const Eigen::VectorXd d = JacobiScaling(H);
-  const Eigen::MatrixXd Hs = d.asDiagonal() * H * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (Hs + Hs.transpose()));
-  const Eigen::VectorXd& s = eig.eigenvalues();
-  const double floor = kRelativeEigenvalueFloor * std::max(s.maxCoeff(), 0.0);
-  Eigen::VectorXd s_inv(s.size());
-  for (Eigen::Index i = 0; i < s.size(); ++i)
-    s_inv(i) = s(i) > floor && s(i) > 0 ? 1.0 / s(i) : 0.0;
-  return d.asDiagonal() * eig.eigenvectors() * s_inv.asDiagonal() * eig.eigenvectors().transpose() *
-         d.asDiagonal();
-}
 
 bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vector<Variable>& dense,
                           const std::vector<Variable>& eliminated, NormalEquations* out) {
@@ -278,7 +237,7 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
     if (e.couplings.empty()) continue;
     const int te = static_cast<int>(e.H.rows());
     const Eigen::MatrixXd H_inv =
-        te == 3 ? Eigen::MatrixXd(ScaledPseudoInverseFixed<3>(e.H)) : ScaledPseudoInverse(e.H);
+        te == 3 ? Eigen::MatrixXd(ScaledPseudoInverse3(e.H)) : ScaledPseudoInverse(e.H);
     const Eigen::VectorXd g_b = H_inv * e.b;
     G.resize(e.couplings.size());
     for (size_t j = 0; j < e.couplings.size(); ++j) G[j].noalias() = H_inv * e.couplings[j].second;
@@ -300,91 +259,4 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
   return true;
 }
 
-NormalEquations SchurComplement(const NormalEquations& eq, int count) {
-  NormalEquations out;
-  const int m = count < static_cast<int>(eq.variables.size()) ? eq.offsets[count] : eq.Dim();
-  const int k = eq.Dim() - m;
-  out.variables.assign(eq.variables.begin() + count, eq.variables.end());
-  for (size_t i = count; i < eq.variables.size(); ++i) out.offsets.push_back(eq.offsets[i] - m);
-  const Eigen::MatrixXd H_mm_inv = ScaledPseudoInverse(eq.H.topLeftCorner(m, m));
-  const Eigen::MatrixXd W = eq.H.bottomLeftCorner(k, m) * H_mm_inv;
-  out.H = eq.H.bottomRightCorner(k, k) - W * eq.H.topRightCorner(m, k);
-  out.H = 0.5 * (out.H + out.H.transpose()).eval();
-  out.b = eq.b.tail(k) - W * eq.b.head(m);
-  return out;
-}
-
-PriorFactor::PriorFactor(const std::vector<Variable>& variables, const Eigen::MatrixXd& J,
-                         const Eigen::VectorXd& r0)
-    : variables_(variables), J_(J), r0_(r0) {
-  set_num_residuals(static_cast<int>(J.rows()));
-  int offset = 0;
-  for (const Variable& v : variables_) {
-    mutable_parameter_block_sizes()->push_back(v.size);
-    x0_.emplace_back(v.values, v.values + v.size);
-    offsets_.push_back(offset);
-    offset += v.TangentSize();
-  }
-}
-
-std::unique_ptr<PriorFactor> PriorFactor::FromNormalEquations(const NormalEquations& eq) {
-  const Eigen::VectorXd d = JacobiScaling(eq.H);
-  const Eigen::MatrixXd Hs = d.asDiagonal() * eq.H * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (Hs + Hs.transpose()));
-  const Eigen::VectorXd& s = eig.eigenvalues();
-  const double floor = kRelativeEigenvalueFloor * std::max(s.maxCoeff(), 0.0);
-  int kept = 0;
-  for (Eigen::Index i = 0; i < s.size(); ++i) kept += s(i) > floor && s(i) > 0;
-  Eigen::MatrixXd J(kept, eq.Dim());
-  Eigen::VectorXd r0(kept);
-  const Eigen::VectorXd b_scaled = d.asDiagonal() * eq.b;
-  int row = 0;
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (!(s(i) > floor && s(i) > 0)) continue;
-    const Eigen::VectorXd u = eig.eigenvectors().col(i);
-    J.row(row) = std::sqrt(s(i)) * (u.array() / d.array()).matrix().transpose();
-    r0(row) = u.dot(b_scaled) / std::sqrt(s(i));
-    ++row;
-  }
-  return std::make_unique<PriorFactor>(eq.variables, J, r0);
-}
-
-std::vector<double*> PriorFactor::Blocks() const {
-  std::vector<double*> blocks;
-  for (const Variable& v : variables_) blocks.push_back(v.values);
-  return blocks;
-}
-
-bool PriorFactor::Evaluate(double const* const* parameters, double* residuals,
-                           double** jacobians) const {
-  const int dim = static_cast<int>(J_.cols());
-  Eigen::VectorXd dx(dim);
-  std::vector<core::Mat3> Jr_inv(variables_.size());
-  PoseManifold manifold;
-  for (size_t k = 0; k < variables_.size(); ++k) {
-    const Variable& v = variables_[k];
-    if (v.is_pose) {
-      manifold.Minus(parameters[k], x0_[k].data(), dx.data() + offsets_[k]);
-      Jr_inv[k] = core::RightJacobianInverse(dx.segment<3>(offsets_[k]));
-    } else {
-      for (int i = 0; i < v.size; ++i) dx(offsets_[k] + i) = parameters[k][i] - x0_[k][i];
-    }
-  }
-  Eigen::Map<Eigen::VectorXd>(residuals, J_.rows()) = r0_ + J_ * dx;
-  if (!jacobians) return true;
-  for (size_t k = 0; k < variables_.size(); ++k) {
-    if (!jacobians[k]) continue;
-    const Variable& v = variables_[k];
-    Eigen::Map<RowMajor> out(jacobians[k], J_.rows(), v.size);
-    if (v.is_pose) {
-      Eigen::MatrixXd D = J_.middleCols(offsets_[k], 6);
-      D.leftCols<3>() = (D.leftCols<3>() * Jr_inv[k]).eval();
-      out = D * PoseManifold::MinusJacobianAt(parameters[k]);
-    } else {
-      out = J_.middleCols(offsets_[k], v.size);
-    }
-  }
-  return true;
-}
-
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors

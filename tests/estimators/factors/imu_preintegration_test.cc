@@ -1,5 +1,7 @@
-/// IMU preintegration of the smoother: exact agreement with the integrator on noise-free samples,
+/// IMU preintegration: exact agreement with the integrator on noise-free samples,
 /// bias Jacobians against re-integration, and the covariance against a seeded Monte-Carlo run.
+#include "estimators/factors/imu_preintegration.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -8,11 +10,10 @@
 #include "core/imu_integration.h"
 #include "core/random.h"
 #include "core/so3.h"
-#include "estimators/swf/imu_preintegration.h"
 #include "tests/testing/numeric_jacobian.h"
 #include "tests/testing/random_values.h"
 
-namespace viomc::estimators::swf {
+namespace viomc::estimators::factors {
 namespace {
 
 using core::Mat3;
@@ -33,7 +34,7 @@ std::vector<ImuStep> RandomSteps(core::RandomStream* rng, int ticks) {
   return steps;
 }
 
-TEST(SwfPreintegration, StepsBetweenHoldsEachSampleUntilTheNext) {
+TEST(ImuPreintegration, StepsBetweenHoldsEachSampleUntilTheNext) {
   std::vector<core::ImuSample> samples(4);
   for (int k = 0; k < 4; ++k) {
     samples[k].t_ns = k * 2'500'000;
@@ -47,7 +48,7 @@ TEST(SwfPreintegration, StepsBetweenHoldsEachSampleUntilTheNext) {
   EXPECT_DOUBLE_EQ(steps[3].gyro.x(), 3.0);
 }
 
-TEST(SwfPreintegration, MatchesDirectIntegrationOfNoiseFreeSamples) {
+TEST(ImuPreintegration, MatchesDirectIntegrationOfNoiseFreeSamples) {
   core::RandomStream rng(11);
   const Vec3 gravity_s(0, 0, -9.81);
   for (int trial = 0; trial < 10; ++trial) {
@@ -72,7 +73,7 @@ TEST(SwfPreintegration, MatchesDirectIntegrationOfNoiseFreeSamples) {
   }
 }
 
-TEST(SwfPreintegration, BiasJacobiansMatchReintegration) {
+TEST(ImuPreintegration, BiasJacobiansMatchReintegration) {
   core::RandomStream rng(12);
   const std::vector<ImuStep> steps = RandomSteps(&rng, 64);
   const Vec3 b_g0 = RandomVec3(&rng, 0.01), b_a0 = RandomVec3(&rng, 0.1);
@@ -106,7 +107,7 @@ TEST(SwfPreintegration, BiasJacobiansMatchReintegration) {
   EXPECT_LT(correction_error(1.0), 1e-6);
 }
 
-TEST(SwfPreintegration, CovarianceMatchesMonteCarlo) {
+TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
   // N noisy copies of one noise-free sequence, each sample corrupted as the simulator does
   // (white noise N(0, density^2 / dt) per axis, held over the tick). The errors
   // e = (Log(dR^T dR_n), dP_n - dP, dV_n - dV) are zero-mean to first order, so the sample
@@ -166,4 +167,4 @@ TEST(SwfPreintegration, CovarianceMatchesMonteCarlo) {
 }
 
 }  // namespace
-}  // namespace viomc::estimators::swf
+}  // namespace viomc::estimators::factors
