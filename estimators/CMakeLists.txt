@@ -16,6 +16,7 @@ add_library(viomc_estimators
   factors/reprojection_factor.cc
   factors/schur_complement.cc
   swf/swf.cc
+  swf/window.cc
 )
 find_package(Ceres REQUIRED)
 target_link_libraries(viomc_estimators PUBLIC viomc_core Ceres::ceres)

@@ -3,15 +3,10 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <deque>
-#include <map>
-#include <set>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "core/time.h"
@@ -21,8 +16,8 @@
 #include "estimators/factors/normal_equations.h"
 #include "estimators/factors/pose_manifold.h"
 #include "estimators/factors/prior_factor.h"
-#include "estimators/factors/reprojection_factor.h"
 #include "estimators/factors/schur_complement.h"
+#include "estimators/swf/window.h"
 #include "estimators/triangulation.h"
 
 namespace viomc::estimators::swf {
@@ -58,84 +53,20 @@ bool SwfOptions::IsValid(std::string* why) const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using core::Vec2;
 using core::Vec3;
-using factors::AnchorReprojectionFactor;
-using factors::BuildNormalEquations;
 using factors::FactorRef;
-using factors::GetPose;
 using factors::ImuFactor;
 using factors::ImuPreintegration;
 using factors::ImuStep;
 using factors::kMotionSize;
 using factors::kPoseAmbient;
 using factors::NormalEquations;
-using factors::PoseManifold;
 using factors::PriorFactor;
-using factors::ReprojectionFactor;
-using factors::ScaledPseudoInverse;
-using factors::SchurComplement;
-using factors::SetPose;
-using factors::StepsBetween;
 using factors::Variable;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
-
-/// One window state.
-struct State {
-  int64_t id = 0;
-  int64_t t_ns = 0;
-  double pose[kPoseAmbient] = {0, 0, 0, 1, 0, 0, 0};
-  double motion[kMotionSize] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  bool has_frame = false;
-  bool keyframe = true;
-  std::unique_ptr<ImuFactor> imu;  ///< from the previous state to this one
-  ceres::ResidualBlockId imu_block = nullptr;
-  std::unordered_map<int64_t, Vec2> sightings;  ///< every track of its frame
-
-  core::NavState Nav() const {
-    const core::Pose g = GetPose(pose);
-    core::NavState x;
-    x.t_ns = t_ns;
-    x.R_sb = g.R;
-    x.T_sb = g.T;
-    x.V_sb = Eigen::Map<const Vec3>(motion);
-    x.b_g = Eigen::Map<const Vec3>(motion + 3);
-    x.b_a = Eigen::Map<const Vec3>(motion + 6);
-    return x;
-  }
-  void Set(const core::NavState& x) {
-    SetPose(x.R_sb, x.T_sb, pose);
-    Eigen::Map<Vec3> motion_out(motion);
-    motion_out = x.V_sb;
-    Eigen::Map<Vec3>(motion + 3) = x.b_g;
-    Eigen::Map<Vec3>(motion + 6) = x.b_a;
-  }
-};
-
-/// A pixel residual of a landmark.
-struct Sighting {
-  int64_t state_id = 0;
-  std::unique_ptr<ceres::CostFunction> cost;
-  ceres::ResidualBlockId block = nullptr;
-};
-
-/// An inverse-depth landmark anchored in the camera of state anchor_id.
-struct Landmark {
-  int64_t track_id = 0;
-  int64_t anchor_id = 0;
-  double* inverse_depth = nullptr;  ///< (alpha, beta, rho): its slot of Impl::landmark_values_
-  int slot = -1;
-  std::vector<Sighting> sightings;
-};
-
-/// A sighting of a track that has no landmark yet.
-struct PendingSighting {
-  int64_t state_id = 0;
-  Vec2 uv = Vec2::Zero();
-};
 
 }  // namespace
 
@@ -155,7 +86,7 @@ class Swf::Impl {
         std::max(1e-4, 5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
-    landmark_values_.assign(3 * static_cast<size_t>(options_.max_landmarks), 0.0);
+    window_ = std::make_unique<Window>(sensors_, loss_.get(), options_.max_landmarks);
   }
 
   void Initialize(const core::NavState& x0, const core::NavCovariance& P0);
@@ -164,28 +95,13 @@ class Swf::Impl {
 
   core::NavEstimate latest_;
   EstimatorStats stats_;
-  std::deque<std::unique_ptr<State>> states_;
-  std::map<int64_t, std::unique_ptr<Landmark>> landmarks_;
+  std::unique_ptr<Window> window_;
 
  private:
-  State* FindState(int64_t id) {
-    for (auto& s : states_) {
-      if (s->id == id) return s.get();
-    }
-    return nullptr;
-  }
-  bool InPrior(const State& s) const;
-  std::vector<ImuStep> DropNewest();
   void RemoveOldest();
+  std::unique_ptr<PriorFactor> MarginalizeOldest();
   void AddState(int64_t t_ns, std::vector<ImuStep> steps);
-  void AddSightings(const core::FeatureFrame& f);
   void TriangulateNew();
-  bool AddSighting(Landmark* l, int64_t state_id, const Vec2& uv);
-  void RemoveLandmark(int64_t track_id);
-  void RemoveResidual(ceres::ResidualBlockId block) {
-    if (block) problem_->RemoveResidualBlock(block);
-  }
-  void SetPrior(std::unique_ptr<PriorFactor> prior);
   int Solve();
   void KeepSolveStart();
   void RestoreSolveStart();
@@ -193,29 +109,14 @@ class Swf::Impl {
   void Relinearize();
   void UpdateLatest();
   void DecideKeyframe();
-  std::vector<FactorRef> AllFactors();
-  double SquaredResidual(const Sighting& s, const Landmark& l, bool* ok);
 
   SensorModel sensors_;
   SwfOptions options_;
   TriangulationOptions triangulation_;
   double gate_ = INFINITY;
-  PoseManifold manifold_;
   std::unique_ptr<ceres::LossFunction> loss_;
-  std::unique_ptr<ceres::Problem> problem_;
-  std::unique_ptr<PriorFactor> prior_;
-  ceres::ResidualBlockId prior_block_ = nullptr;
-  std::map<int64_t, std::vector<PendingSighting>> pending_;
-  std::set<int64_t> ended_;           ///< tracks ended by the gate
   std::vector<core::ImuSample> imu_;  ///< samples from the newest state (or dropped one) on
   int64_t integrated_until_ns_ = 0;   ///< time of the newest state created
-  int64_t next_state_id_ = 0;
-  /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), max_landmarks
-  /// slots in one array allocated once. Their address order is thus their slot order, which
-  /// depends only on the trial (free slots are reused last-freed first), so the solver's
-  /// ordering (Solve) is the same on any thread and heap.
-  std::vector<double> landmark_values_;
-  std::vector<int> free_slots_;  ///< back() is the next slot to use
   /// The values the last solve started from (for Swf::SolveLastWindowAgain).
   std::vector<std::pair<int64_t, std::array<double, kPoseAmbient + kMotionSize>>> start_states_;
   std::vector<std::pair<int64_t, std::array<double, 3>>> start_landmarks_;  ///< by track id
@@ -224,201 +125,71 @@ class Swf::Impl {
 };
 
 void Swf::Impl::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
-  landmarks_.clear();
-  free_slots_.clear();
-  for (int k = options_.max_landmarks - 1; k >= 0; --k) free_slots_.push_back(k);
-  states_.clear();
-  prior_.reset();
-  prior_block_ = nullptr;
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.enable_fast_removal = true;
-  problem_ = std::make_unique<ceres::Problem>(po);
-  pending_.clear();
-  ended_.clear();
+  window_->Reset(x0);
   imu_.clear();
-  next_state_id_ = 0;
-
-  auto s = std::make_unique<State>();
-  s->id = next_state_id_++;
-  s->t_ns = x0.t_ns;
-  s->Set(x0);
-  problem_->AddParameterBlock(s->pose, kPoseAmbient, &manifold_);
-  problem_->AddParameterBlock(s->motion, kMotionSize);
   integrated_until_ns_ = x0.t_ns;
   // The start prior: information P0^-1 about x0, as normal equations with b = 0.
+  State& s = *window_->states().front();
   NormalEquations eq;
-  eq.variables = {{s->pose, kPoseAmbient, true}, {s->motion, kMotionSize, false}};
+  eq.variables = {s.PoseVariable(), s.MotionVariable()};
   eq.offsets = {0, 6};
-  eq.H = ScaledPseudoInverse(0.5 * (P0 + P0.transpose()));
+  eq.H = factors::ScaledPseudoInverse(0.5 * (P0 + P0.transpose()));
   eq.b = Eigen::VectorXd::Zero(core::kNavDim);
-  states_.push_back(std::move(s));
-  SetPrior(PriorFactor::FromNormalEquations(eq));
+  window_->SetPrior(PriorFactor::FromNormalEquations(eq));
   latest_.x = x0;
   latest_.P = P0;
 }
 
-void Swf::Impl::SetPrior(std::unique_ptr<PriorFactor> prior) {
-  RemoveResidual(prior_block_);
-  prior_block_ = nullptr;
-  prior_ = std::move(prior);
-  if (prior_ && prior_->num_residuals() > 0) {
-    prior_block_ = problem_->AddResidualBlock(prior_.get(), nullptr, prior_->Blocks());
-  }
-}
-
-bool Swf::Impl::InPrior(const State& s) const {
-  if (!prior_block_) return false;
-  for (const Variable& v : prior_->variables()) {
-    if (v.values == s.pose || v.values == s.motion) return true;
-  }
-  return false;
-}
-
 void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 
-std::vector<ImuStep> Swf::Impl::DropNewest() {
-  State& n = *states_.back();
-  for (const auto& [track, uv] : n.sightings) {
-    const auto it = landmarks_.find(track);
-    if (it != landmarks_.end()) {
-      Landmark& l = *it->second;
-      if (l.anchor_id == n.id) {
-        RemoveLandmark(track);
-        continue;
-      }
-      for (size_t k = 0; k < l.sightings.size(); ++k) {
-        if (l.sightings[k].state_id != n.id) continue;
-        RemoveResidual(l.sightings[k].block);
-        l.sightings.erase(l.sightings.begin() + k);
-        break;
-      }
-      if (l.sightings.size() < 2) RemoveLandmark(track);
-    }
-    const auto p = pending_.find(track);
-    if (p != pending_.end() && !p->second.empty() && p->second.back().state_id == n.id) {
-      p->second.pop_back();
-      if (p->second.empty()) pending_.erase(p);
-    }
-  }
-  std::vector<ImuStep> steps;
-  if (n.imu) steps = n.imu->preintegration().steps();
-  RemoveResidual(n.imu_block);
-  problem_->RemoveParameterBlock(n.pose);
-  problem_->RemoveParameterBlock(n.motion);
-  states_.pop_back();
-  return steps;
-}
-
-void Swf::Impl::RemoveLandmark(int64_t track_id) {
-  const auto it = landmarks_.find(track_id);
-  if (it == landmarks_.end()) return;
-  for (Sighting& s : it->second->sightings) RemoveResidual(s.block);
-  problem_->RemoveParameterBlock(it->second->inverse_depth);
-  free_slots_.push_back(it->second->slot);
-  landmarks_.erase(it);
-}
-
 void Swf::Impl::RemoveOldest() {
-  State& o = *states_.front();
-  State& next = *states_[1];
-  std::vector<int64_t> anchored;
-  for (const auto& [track, l] : landmarks_) {
-    if (l->anchor_id == o.id) anchored.push_back(track);
-  }
-  // Sightings in o of landmarks anchored later (not made by this smoother) are dropped.
-  for (const auto& [track, uv] : o.sightings) {
-    const auto it = landmarks_.find(track);
-    if (it == landmarks_.end() || it->second->anchor_id == o.id) continue;
-    auto& ss = it->second->sightings;
-    for (size_t k = 0; k < ss.size(); ++k) {
-      if (ss[k].state_id != o.id) continue;
-      RemoveResidual(ss[k].block);
-      ss.erase(ss.begin() + k);
-      break;
-    }
-  }
   std::unique_ptr<PriorFactor> new_prior;
+  if (options_.marginalize) new_prior = MarginalizeOldest();
+  window_->RemoveOldest();
   if (options_.marginalize) {
-    std::vector<FactorRef> factors;
-    if (prior_block_) factors.push_back({prior_.get(), nullptr, prior_->Blocks()});
-    if (next.imu_block) {
-      factors.push_back({next.imu.get(), nullptr, {o.pose, o.motion, next.pose, next.motion}});
-    }
-    std::vector<Variable> eliminated;
-    for (int64_t track : anchored) {
-      Landmark& l = *landmarks_[track];
-      eliminated.push_back({l.inverse_depth, 3, false});
-      for (const Sighting& s : l.sightings) {
-        std::vector<double*> blocks;
-        if (s.state_id == l.anchor_id) {
-          blocks = {l.inverse_depth};
-        } else {
-          blocks = {o.pose, FindState(s.state_id)->pose, l.inverse_depth};
-        }
-        factors.push_back({s.cost.get(), loss_.get(), blocks});
-      }
-    }
-    std::unordered_set<const double*> touched;
-    for (const FactorRef& f : factors) touched.insert(f.blocks.begin(), f.blocks.end());
-    std::vector<Variable> dense = {{o.pose, kPoseAmbient, true}, {o.motion, kMotionSize, false}};
-    for (size_t i = 1; i < states_.size(); ++i) {
-      if (touched.count(states_[i]->pose)) dense.push_back({states_[i]->pose, kPoseAmbient, true});
-      if (touched.count(states_[i]->motion)) {
-        dense.push_back({states_[i]->motion, kMotionSize, false});
-      }
-    }
-    NormalEquations eq;
-    if (BuildNormalEquations(factors, dense, eliminated, &eq) && dense.size() > 2) {
-      const NormalEquations reduced = SchurComplement(eq, 2);
-      if (reduced.H.allFinite() && reduced.b.allFinite()) {
-        new_prior = PriorFactor::FromNormalEquations(reduced);
-      }
-    }
-  }
-  for (int64_t track : anchored) RemoveLandmark(track);
-  SetPrior(nullptr);
-  RemoveResidual(next.imu_block);
-  next.imu_block = nullptr;
-  next.imu.reset();
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    auto& v = it->second;
-    v.erase(std::remove_if(v.begin(), v.end(),
-                           [&](const PendingSighting& p) { return p.state_id == o.id; }),
-            v.end());
-    it = v.empty() ? pending_.erase(it) : std::next(it);
-  }
-  problem_->RemoveParameterBlock(o.pose);
-  problem_->RemoveParameterBlock(o.motion);
-  states_.pop_front();
-  if (options_.marginalize) {
-    SetPrior(std::move(new_prior));
+    window_->SetPrior(std::move(new_prior));
   } else {
-    problem_->SetParameterBlockConstant(states_.front()->pose);
+    window_->problem().SetParameterBlockConstant(window_->states().front()->pose);
   }
+}
+
+std::unique_ptr<PriorFactor> Swf::Impl::MarginalizeOldest() {
+  const auto& states = window_->states();
+  State& o = *states.front();
+  std::vector<FactorRef> factors;
+  window_->AppendPrior(&factors);
+  window_->AppendImu(1, &factors);
+  std::vector<Variable> eliminated;
+  for (int64_t track : window_->AnchoredIn(o.id)) {
+    const Landmark& l = *window_->landmarks().at(track);
+    eliminated.push_back(l.Variable());
+    for (const Sighting& s : l.sightings) factors.push_back(window_->SightingFactor(s));
+  }
+  std::unordered_set<const double*> touched;
+  for (const FactorRef& f : factors) touched.insert(f.blocks.begin(), f.blocks.end());
+  std::vector<Variable> dense = {o.PoseVariable(), o.MotionVariable()};
+  for (size_t i = 1; i < states.size(); ++i) {
+    if (touched.count(states[i]->pose)) dense.push_back(states[i]->PoseVariable());
+    if (touched.count(states[i]->motion)) dense.push_back(states[i]->MotionVariable());
+  }
+  NormalEquations eq;
+  if (!factors::BuildNormalEquations(factors, dense, eliminated, &eq) || dense.size() <= 2) {
+    return nullptr;
+  }
+  const NormalEquations reduced = factors::SchurComplement(eq, 2);
+  if (!reduced.H.allFinite() || !reduced.b.allFinite()) return nullptr;
+  return PriorFactor::FromNormalEquations(reduced);
 }
 
 void Swf::Impl::AddState(int64_t t_ns, std::vector<ImuStep> steps) {
-  State& prev = *states_.back();
-  const std::vector<ImuStep> more = StepsBetween(imu_, integrated_until_ns_, t_ns);
+  const std::vector<ImuStep> more = factors::StepsBetween(imu_, integrated_until_ns_, t_ns);
   steps.insert(steps.end(), more.begin(), more.end());
-  const core::NavState x_prev = prev.Nav();
+  const core::NavState x_prev = window_->states().back()->Nav();
   ImuPreintegration preintegration(x_prev.b_g, x_prev.b_a, sensors_.imu);
   preintegration.Integrate(steps);
-  auto s = std::make_unique<State>();
-  s->id = next_state_id_++;
-  s->t_ns = t_ns;
   core::NavState x = preintegration.Predict(x_prev, sensors_.gravity_s);
   x.t_ns = t_ns;
-  s->Set(x);
-  problem_->AddParameterBlock(s->pose, kPoseAmbient, &manifold_);
-  problem_->AddParameterBlock(s->motion, kMotionSize);
-  s->imu = std::make_unique<ImuFactor>(preintegration, sensors_.gravity_s);
-  s->imu_block =
-      problem_->AddResidualBlock(s->imu.get(), nullptr, prev.pose, prev.motion, s->pose, s->motion);
-  states_.push_back(std::move(s));
+  window_->AddState(t_ns, x, std::make_unique<ImuFactor>(preintegration, sensors_.gravity_s));
   integrated_until_ns_ = t_ns;
   // Keep the sample active at t_ns and the later ones.
   size_t keep = 0;
@@ -426,66 +197,10 @@ void Swf::Impl::AddState(int64_t t_ns, std::vector<ImuStep> steps) {
   imu_.erase(imu_.begin(), imu_.begin() + keep);
 }
 
-double Swf::Impl::SquaredResidual(const Sighting& s, const Landmark& l, bool* ok) {
-  Vec2 r;
-  if (s.state_id == l.anchor_id) {
-    const double* params[1] = {l.inverse_depth};
-    *ok = s.cost->Evaluate(params, r.data(), nullptr);
-  } else {
-    const double* params[3] = {FindState(l.anchor_id)->pose, FindState(s.state_id)->pose,
-                               l.inverse_depth};
-    *ok = s.cost->Evaluate(params, r.data(), nullptr);
-  }
-  *ok = *ok && r.allFinite();
-  return r.squaredNorm();
-}
-
-bool Swf::Impl::AddSighting(Landmark* l, int64_t state_id, const Vec2& uv) {
-  Sighting s;
-  s.state_id = state_id;
-  if (state_id == l->anchor_id) {
-    s.cost =
-        std::make_unique<AnchorReprojectionFactor>(uv, sensors_.assumed_sigma_px, &sensors_.camera);
-  } else {
-    s.cost = std::make_unique<ReprojectionFactor>(uv, sensors_.assumed_sigma_px, &sensors_.camera,
-                                                  sensors_.g_bc);
-  }
-  bool ok = false;
-  SquaredResidual(s, *l, &ok);
-  if (!ok) return false;
-  if (state_id == l->anchor_id) {
-    s.block = problem_->AddResidualBlock(s.cost.get(), loss_.get(), l->inverse_depth);
-  } else {
-    s.block = problem_->AddResidualBlock(s.cost.get(), loss_.get(), FindState(l->anchor_id)->pose,
-                                         FindState(state_id)->pose, l->inverse_depth);
-  }
-  l->sightings.push_back(std::move(s));
-  return true;
-}
-
-void Swf::Impl::AddSightings(const core::FeatureFrame& f) {
-  State& n = *states_.back();
-  n.has_frame = true;
-  for (const core::FeatureObservation& o : f.features) {
-    if (!n.sightings.emplace(o.track_id, o.uv).second) continue;  // a repeated track id
-    if (ended_.count(o.track_id)) continue;
-    const auto it = landmarks_.find(o.track_id);
-    if (it != landmarks_.end()) {
-      AddSighting(it->second.get(), n.id, o.uv);
-    } else {
-      pending_[o.track_id].push_back({n.id, o.uv});
-    }
-  }
-  // Tracks the frame no longer has have ended: the tracker never reuses their ids.
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    it = n.sightings.count(it->first) ? std::next(it) : pending_.erase(it);
-  }
-}
-
 void Swf::Impl::TriangulateNew() {
-  if (static_cast<int>(landmarks_.size()) >= options_.max_landmarks) return;
+  if (static_cast<int>(window_->landmarks().size()) >= options_.max_landmarks) return;
   std::vector<std::pair<size_t, int64_t>> candidates;  // (-views, track) sorted: longest first
-  for (const auto& [track, sightings] : pending_) {
+  for (const auto& [track, sightings] : window_->pending()) {
     if (static_cast<int>(sightings.size()) >= options_.min_track_views) {
       candidates.emplace_back(sightings.size(), track);
     }
@@ -494,11 +209,12 @@ void Swf::Impl::TriangulateNew() {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
   });
   for (const auto& [views, track] : candidates) {
-    if (static_cast<int>(landmarks_.size()) >= options_.max_landmarks) break;
-    const std::vector<PendingSighting>& pending = pending_[track];
+    if (static_cast<int>(window_->landmarks().size()) >= options_.max_landmarks) break;
+    const std::vector<PendingSighting>& pending = window_->pending().at(track);
     std::vector<Observation> observations;
     for (const PendingSighting& p : pending) {
-      observations.push_back({GetPose(FindState(p.state_id)->pose) * sensors_.g_bc, p.uv});
+      observations.push_back(
+          {factors::GetPose(window_->FindState(p.state_id)->pose) * sensors_.g_bc, p.uv});
     }
     const TrackTriangulation t = TriangulateTrack(observations, sensors_.camera, triangulation_);
     if (!t.ok) continue;
@@ -520,45 +236,29 @@ void Swf::Impl::TriangulateNew() {
     // Every sighting must be in front and pass the gate before the landmark enters.
     bool accepted = true;
     for (const PendingSighting& p : pending) {
-      Sighting s;
-      s.state_id = p.state_id;
-      if (p.state_id == l->anchor_id) {
-        s.cost = std::make_unique<AnchorReprojectionFactor>(p.uv, sensors_.assumed_sigma_px,
-                                                            &sensors_.camera);
-      } else {
-        s.cost = std::make_unique<ReprojectionFactor>(p.uv, sensors_.assumed_sigma_px,
-                                                      &sensors_.camera, sensors_.g_bc);
-      }
       bool ok = false;
-      const double r2 = SquaredResidual(s, *l, &ok);
+      const double r2 = window_->SquaredResidual(window_->MakeSighting(*l, p.state_id, p.uv), &ok);
       if (!ok || r2 > gate_) {
         accepted = false;
         break;
       }
     }
-    if (!accepted || free_slots_.empty()) continue;
-    l->slot = free_slots_.back();
-    free_slots_.pop_back();
-    l->inverse_depth = landmark_values_.data() + 3 * static_cast<size_t>(l->slot);
-    std::copy_n(candidate, 3, l->inverse_depth);
-    problem_->AddParameterBlock(l->inverse_depth, 3);
-    for (const PendingSighting& p : pending) AddSighting(l.get(), p.state_id, p.uv);
-    landmarks_.emplace(track, std::move(l));
-    pending_.erase(track);
+    if (!accepted || !window_->AddLandmark(std::move(l))) continue;
     ++stats_.features_initialized;
   }
 }
 
 void Swf::Impl::KeepSolveStart() {
-  start_states_.resize(states_.size());
-  for (size_t i = 0; i < states_.size(); ++i) {
-    start_states_[i].first = states_[i]->id;
-    std::copy_n(states_[i]->pose, kPoseAmbient, start_states_[i].second.begin());
-    std::copy_n(states_[i]->motion, kMotionSize, start_states_[i].second.begin() + kPoseAmbient);
+  const auto& states = window_->states();
+  start_states_.resize(states.size());
+  for (size_t i = 0; i < states.size(); ++i) {
+    start_states_[i].first = states[i]->id;
+    std::copy_n(states[i]->pose, kPoseAmbient, start_states_[i].second.begin());
+    std::copy_n(states[i]->motion, kMotionSize, start_states_[i].second.begin() + kPoseAmbient);
   }
-  start_landmarks_.resize(landmarks_.size());
+  start_landmarks_.resize(window_->landmarks().size());
   size_t k = 0;
-  for (const auto& [track, l] : landmarks_) {
+  for (const auto& [track, l] : window_->landmarks()) {
     start_landmarks_[k].first = track;
     std::copy_n(l->inverse_depth, 3, start_landmarks_[k].second.begin());
     ++k;
@@ -567,14 +267,14 @@ void Swf::Impl::KeepSolveStart() {
 
 void Swf::Impl::RestoreSolveStart() {
   for (const auto& [id, values] : start_states_) {
-    if (State* s = FindState(id)) {
+    if (State* s = window_->FindState(id)) {
       std::copy_n(values.begin(), kPoseAmbient, s->pose);
       std::copy_n(values.begin() + kPoseAmbient, kMotionSize, s->motion);
     }
   }
   for (const auto& [track, values] : start_landmarks_) {
-    const auto it = landmarks_.find(track);
-    if (it != landmarks_.end()) std::copy_n(values.begin(), 3, it->second->inverse_depth);
+    const auto it = window_->landmarks().find(track);
+    if (it != window_->landmarks().end()) std::copy_n(values.begin(), 3, it->second->inverse_depth);
   }
 }
 
@@ -601,53 +301,54 @@ int Swf::Impl::Solve() {
   // Landmarks are eliminated first (group 0), then the states in window order, one group per
   // block. A ceres::ParameterBlockOrdering keeps each group in a std::set<double*>, so within
   // a group the order is the address order: for the landmarks that is their slot order in one
-  // array (landmark_values_), the same on any thread, and each state block has a group of its
-  // own, so the whole elimination order depends only on the trial. Without it Ceres picks the
+  // array (Window::landmark_values_), the same on any thread, and each state block has a group of
+  // its own, so the whole elimination order depends only on the trial. Without it Ceres picks the
   // blocks to eliminate by a greedy independent set, which also took half the motion blocks:
   // e-blocks of mixed sizes, so its generic (not the 2x3x6-specialized) Schur eliminator ran.
-  if (!landmarks_.empty()) {
+  if (!window_->landmarks().empty()) {
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (const auto& [track, l] : landmarks_) ordering->AddElementToGroup(l->inverse_depth, 0);
+    for (const auto& [track, l] : window_->landmarks())
+      ordering->AddElementToGroup(l->inverse_depth, 0);
     int group = 1;
-    for (const auto& s : states_) {
+    for (const auto& s : window_->states()) {
       ordering->AddElementToGroup(s->pose, group++);
       ordering->AddElementToGroup(s->motion, group++);
     }
     o.linear_solver_ordering = ordering;
   }
   ceres::Solver::Summary summary;
-  ceres::Solve(o, problem_.get(), &summary);
+  ceres::Solve(o, &window_->problem(), &summary);
   return summary.num_successful_steps + summary.num_unsuccessful_steps;
 }
 
 void Swf::Impl::Gate() {
   std::vector<int64_t> remove;
-  for (auto& [track, l] : landmarks_) {
+  for (const auto& [track, l] : window_->landmarks()) {
     bool ended = false;
     for (size_t k = 0; k < l->sightings.size();) {
       bool ok = false;
-      const double r2 = SquaredResidual(l->sightings[k], *l, &ok);
+      const double r2 = window_->SquaredResidual(l->sightings[k], &ok);
       if (ok && r2 <= gate_) {
         ++k;
         continue;
       }
-      RemoveResidual(l->sightings[k].block);
-      l->sightings.erase(l->sightings.begin() + k);
+      window_->RemoveSighting(l.get(), k);
       ++stats_.gating_rejections;
       ended = true;
     }
-    if (ended) ended_.insert(track);
+    if (ended) window_->EndTrack(track);
     const double rho = l->inverse_depth[2];
     if (l->sightings.size() < 2 || !(rho > 0.5 / options_.max_depth)) remove.push_back(track);
   }
-  for (int64_t track : remove) RemoveLandmark(track);
+  for (int64_t track : remove) window_->RemoveLandmark(track);
 }
 
 void Swf::Impl::Relinearize() {
-  for (size_t i = 1; i < states_.size(); ++i) {
-    State& s = *states_[i];
+  const auto& states = window_->states();
+  for (size_t i = 1; i < states.size(); ++i) {
+    const State& s = *states[i];
     if (!s.imu) continue;
-    const State& prev = *states_[i - 1];
+    const State& prev = *states[i - 1];
     const Eigen::Map<const Vec3> b_g(prev.motion + 3), b_a(prev.motion + 6);
     const ImuPreintegration& p = s.imu->preintegration();
     if ((b_g - p.b_g0()).norm() <= options_.reintegrate_gyro_bias &&
@@ -656,60 +357,32 @@ void Swf::Impl::Relinearize() {
     }
     ImuPreintegration q = p;
     q.Reintegrate(b_g, b_a);
-    RemoveResidual(s.imu_block);
-    s.imu = std::make_unique<ImuFactor>(q, sensors_.gravity_s);
-    s.imu_block = problem_->AddResidualBlock(s.imu.get(), nullptr, states_[i - 1]->pose,
-                                             states_[i - 1]->motion, s.pose, s.motion);
+    window_->SetImu(i, std::make_unique<ImuFactor>(q, sensors_.gravity_s));
   }
-}
-
-std::vector<FactorRef> Swf::Impl::AllFactors() {
-  std::vector<FactorRef> factors;
-  if (prior_block_) factors.push_back({prior_.get(), nullptr, prior_->Blocks()});
-  for (size_t i = 1; i < states_.size(); ++i) {
-    State& s = *states_[i];
-    if (s.imu_block) {
-      factors.push_back(
-          {s.imu.get(), nullptr, {states_[i - 1]->pose, states_[i - 1]->motion, s.pose, s.motion}});
-    }
-  }
-  std::unordered_map<int64_t, double*> pose_of;
-  for (const auto& s : states_) pose_of[s->id] = s->pose;
-  for (const auto& [track, l] : landmarks_) {
-    for (const Sighting& s : l->sightings) {
-      if (s.state_id == l->anchor_id) {
-        factors.push_back({s.cost.get(), loss_.get(), {l->inverse_depth}});
-      } else {
-        factors.push_back({s.cost.get(),
-                           loss_.get(),
-                           {pose_of[l->anchor_id], pose_of[s.state_id], l->inverse_depth}});
-      }
-    }
-  }
-  return factors;
 }
 
 void Swf::Impl::UpdateLatest() {
-  const State& n = *states_.back();
-  latest_.x = n.Nav();
+  const auto& states = window_->states();
+  latest_.x = states.back()->Nav();
   std::vector<Variable> dense, eliminated;
-  for (const auto& s : states_) {
-    if (!problem_->IsParameterBlockConstant(s->pose))
-      dense.push_back({s->pose, kPoseAmbient, true});
-    dense.push_back({s->motion, kMotionSize, false});
+  for (const auto& s : states) {
+    if (!window_->problem().IsParameterBlockConstant(s->pose)) dense.push_back(s->PoseVariable());
+    dense.push_back(s->MotionVariable());
   }
-  for (const auto& [track, l] : landmarks_) eliminated.push_back({l->inverse_depth, 3, false});
+  for (const auto& [track, l] : window_->landmarks()) eliminated.push_back(l->Variable());
   NormalEquations eq;
   latest_.P.setConstant(std::numeric_limits<double>::quiet_NaN());
-  if (!BuildNormalEquations(AllFactors(), dense, eliminated, &eq) || !eq.H.allFinite()) return;
+  if (!factors::BuildNormalEquations(window_->AllFactors(), dense, eliminated, &eq) ||
+      !eq.H.allFinite()) {
+    return;
+  }
   // Covariance of the last 15 tangent dimensions (the newest pose and motion): the matching
   // block of H^-1 after Jacobi scaling. With Hs = L L^T (L lower triangular), L^-1 is lower
   // triangular too, so that block of Hs^-1 = L^-T L^-1 is (L_nn L_nn^T)^-1 with L_nn the last
   // 15x15 block of L. An LDL^T solve when Hs is not numerically positive definite.
   const int dim = eq.Dim();
   constexpr int kN = core::kNavDim;
-  Eigen::VectorXd d(dim);
-  for (int i = 0; i < dim; ++i) d(i) = eq.H(i, i) > 0 ? 1.0 / std::sqrt(eq.H(i, i)) : 1.0;
+  const Eigen::VectorXd d = factors::JacobiScaling(eq.H);
   const Eigen::MatrixXd Hs = d.asDiagonal() * eq.H * d.asDiagonal();
   core::NavCovariance X_nn;
   const Eigen::LLT<Eigen::MatrixXd> llt(Hs);
@@ -730,13 +403,14 @@ void Swf::Impl::UpdateLatest() {
 }
 
 void Swf::Impl::DecideKeyframe() {
-  State& n = *states_.back();
+  const auto& states = window_->states();
+  State& n = *states.back();
   n.keyframe = true;
-  if (options_.min_keyframe_parallax_px <= 0.0 || states_.size() < 2) return;
-  const State& p = *states_[states_.size() - 2];
+  if (options_.min_keyframe_parallax_px <= 0.0 || states.size() < 2) return;
+  const State& p = *states[states.size() - 2];
   if (core::ToSeconds(n.t_ns - p.t_ns) >= options_.max_keyframe_interval_s) return;
-  const core::Pose g_sc_n = GetPose(n.pose) * sensors_.g_bc;
-  const core::Pose g_sc_p = GetPose(p.pose) * sensors_.g_bc;
+  const core::Pose g_sc_n = factors::GetPose(n.pose) * sensors_.g_bc;
+  const core::Pose g_sc_p = factors::GetPose(p.pose) * sensors_.g_bc;
   const core::Mat3 R_np = g_sc_n.R.transpose() * g_sc_p.R;
   double sum = 0.0;
   int shared = 0;
@@ -754,16 +428,18 @@ void Swf::Impl::DecideKeyframe() {
 
 void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   const auto start = Clock::now();
-  State* newest = states_.back().get();
+  State* newest = window_->states().back().get();
   const bool attach = !newest->has_frame && f.t_ns == newest->t_ns;
   if (!attach && f.t_ns <= newest->t_ns) return;  // out of order or repeated: ignored
   if (!attach) {
     std::vector<ImuStep> merged;
-    if (states_.size() >= 2 && !newest->keyframe && !InPrior(*newest)) merged = DropNewest();
-    while (static_cast<int>(states_.size()) >= options_.window_size) RemoveOldest();
+    if (window_->states().size() >= 2 && !newest->keyframe && !window_->InPrior(*newest)) {
+      merged = window_->DropNewest();
+    }
+    while (static_cast<int>(window_->states().size()) >= options_.window_size) RemoveOldest();
     AddState(f.t_ns, std::move(merged));
   }
-  AddSightings(f);
+  window_->AddSightings(f);
   TriangulateNew();
   const auto solve_start = Clock::now();
   const int iterations = Solve();
@@ -774,7 +450,7 @@ void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   DecideKeyframe();
 
   ++stats_.frames;
-  stats_.features_in_state = static_cast<int>(landmarks_.size());
+  stats_.features_in_state = static_cast<int>(window_->landmarks().size());
   stats_.features_in_state_sum += stats_.features_in_state;
   stats_.solver_iterations += iterations;
   const double frame_time = Seconds(start);
@@ -784,9 +460,9 @@ void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   log.iterations = iterations;
   log.solve_time_s = solve_time;
   log.frame_time_s = frame_time;
-  log.window_states = static_cast<int>(states_.size());
+  log.window_states = static_cast<int>(window_->states().size());
   log.landmarks = stats_.features_in_state;
-  log.residual_blocks = problem_->NumResidualBlocks();
+  log.residual_blocks = window_->problem().NumResidualBlocks();
   stats_.solver_log.push_back(log);
 }
 
@@ -813,9 +489,9 @@ core::NavEstimate Swf::Latest() const { return impl_->latest_; }
 
 EstimatorStats Swf::Stats() const { return impl_->stats_; }
 
-int Swf::WindowStates() const { return static_cast<int>(impl_->states_.size()); }
+int Swf::WindowStates() const { return static_cast<int>(impl_->window_->states().size()); }
 
-int Swf::WindowLandmarks() const { return static_cast<int>(impl_->landmarks_.size()); }
+int Swf::WindowLandmarks() const { return static_cast<int>(impl_->window_->landmarks().size()); }
 
 int Swf::SolveLastWindowAgain() {
   impl_->RestoreSolveStart();

@@ -1,6 +1,9 @@
 /// `swf`: the sliding-window smoother on Ceres (SPEC.md section 5.2) behind the Estimator
 /// interface.
 ///
+/// pose_manifold.h and the factors' headers named below are in estimators/factors/; window.h keeps
+/// the window's states, landmarks, sightings and pending tracks.
+///
 /// Window: up to K = window_size states, each a pose (q_sb, T_sb; pose_manifold.h) and a motion
 /// block (V_sb, b_g, b_a). Every state except the newest is a keyframe. A new frame first
 /// replaces the newest state if that one is not a keyframe (its IMU interval is merged into the
@@ -15,7 +18,7 @@
 /// Factors: IMU preintegration and bias random walk between consecutive states (imu_factor.h);
 /// pixel residuals of inverse-depth landmarks anchored in the camera of their first window frame
 /// (reprojection_factor.h), weighted by assumed_sigma_px under a Huber or Cauchy loss; the prior
-/// (marginalization.h), at the start the Initialize prior on the first state. Tracks seen in
+/// (prior_factor.h), at the start the Initialize prior on the first state. Tracks seen in
 /// min_track_views window frames are triangulated by the shared two-view code
 /// (estimators/triangulation.h), refined by its Gauss-Newton, and enter while the window holds
 /// fewer than max_landmarks landmarks (longest tracks first) and each sighting passes the gate.
