@@ -3,6 +3,7 @@ add_library(viomc_core
   camera.cc
   imu_integration.cc
   imu_noise.cc
+  option_table.cc
   random.cc
   so3.cc
   text_io.cc

@@ -1,14 +1,21 @@
 #include "core/imu_noise.h"
 
-#include "core/validation.h"
-
 namespace viomc::core {
 
+const OptionTable<ImuNoiseDensities>& ImuNoiseDensities::Table() {
+  using O = ImuNoiseDensities;
+  static const OptionTable<ImuNoiseDensities> table = {
+      {"accelerometer-noise-density", &O::accelerometer_noise_density, NonNegative(),
+       "m/s^2/sqrt(Hz)"},
+      {"accelerometer-random-walk", &O::accelerometer_random_walk, NonNegative(), "m/s^3/sqrt(Hz)"},
+      {"gyroscope-noise-density", &O::gyroscope_noise_density, NonNegative(), "rad/s/sqrt(Hz)"},
+      {"gyroscope-random-walk", &O::gyroscope_random_walk, NonNegative(), "rad/s^2/sqrt(Hz)"},
+  };
+  return table;
+}
+
 bool ImuNoiseDensities::IsValid(std::string* why) const {
-  return CheckNonNegative("accelerometer-noise-density", accelerometer_noise_density, why) &&
-         CheckNonNegative("gyroscope-noise-density", gyroscope_noise_density, why) &&
-         CheckNonNegative("accelerometer-random-walk", accelerometer_random_walk, why) &&
-         CheckNonNegative("gyroscope-random-walk", gyroscope_random_walk, why);
+  return CheckOptions(Table(), *this, why);
 }
 
 }  // namespace viomc::core

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "core/option_table.h"
+
 namespace viomc::core {
 
 /// Continuous-time IMU noise densities (Kalibr's names); defaults are the paper's (a RealSense
@@ -13,6 +15,8 @@ struct ImuNoiseDensities {
   double accelerometer_random_walk = 3e-4;    ///< bias random walk, m/s^3/sqrt(Hz), >= 0
   double gyroscope_random_walk = 5e-6;        ///< bias random walk, rad/s^2/sqrt(Hz), >= 0
 
+  /// The command-line options' names, fields, ranges and help (imu_noise.cc).
+  static const OptionTable<ImuNoiseDensities>& Table();
   /// True when every density is finite and >= 0; otherwise says why.
   bool IsValid(std::string* why) const;
 };

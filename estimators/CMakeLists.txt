@@ -3,6 +3,7 @@ add_library(viomc_estimators
   factory.cc
   triangulation.cc
   ekf/ekf.cc
+  ekf/ekf_options.cc
   ekf/ekf_measurement.cc
   ekf/ekf_propagator.cc
   ekf/ekf_state.cc
@@ -14,6 +15,7 @@ add_library(viomc_estimators
   swf/pose_manifold.cc
   swf/reprojection_factor.cc
   swf/swf.cc
+  swf/swf_options.cc
 )
 find_package(Ceres REQUIRED)
 target_link_libraries(viomc_estimators PUBLIC viomc_core Ceres::ceres)

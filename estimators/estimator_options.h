@@ -13,6 +13,15 @@ struct EstimatorOptions {
   ekf::EkfOptions ekf;
   swf::SwfOptions swf;
 
+  /// Calls f(name, title, member) for each estimator's options, in EstimatorNames() order. Each
+  /// member's type has Table() and IsValid(); its options are --NAME.OPTION on the command line,
+  /// OPTION in the INI section [NAME] and in the manifest, under the --help heading TITLE.
+  template <class Self, class F>
+  static void ForEach(Self& self, F&& f) {
+    f("ekf", "EKF", self.ekf);
+    f("swf", "sliding-window smoother", self.swf);
+  }
+
   /// True when every member is valid; otherwise says why (the message starts with the option,
   /// prefixed by the estimator, e.g. "ekf.max-features ...").
   bool IsValid(std::string* why) const;

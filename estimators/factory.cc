@@ -9,16 +9,14 @@
 namespace viomc::estimators {
 
 bool EstimatorOptions::IsValid(std::string* why) const {
-  std::string reason;
-  if (!ekf.IsValid(&reason)) {
-    if (why) *why = "ekf." + reason;
-    return false;
-  }
-  if (!swf.IsValid(&reason)) {
-    if (why) *why = "swf." + reason;
-    return false;
-  }
-  return true;
+  bool valid = true;
+  ForEach(*this, [&](const std::string& name, const char*, const auto& member) {
+    std::string reason;
+    if (!valid || member.IsValid(&reason)) return;
+    if (why) *why = name + "." + reason;
+    valid = false;
+  });
+  return valid;
 }
 
 std::vector<std::string> EstimatorNames() { return {"ekf", "swf"}; }

@@ -15,14 +15,22 @@
 
 namespace viomc::experiments {
 
-bool RunOptions::IsValid(std::string* why) const {
-  return core::CheckPositive("prior-rotation-std", prior_rotation_std, why) &&
-         core::CheckPositive("prior-position-std", prior_position_std, why) &&
-         core::CheckPositive("prior-velocity-std", prior_velocity_std, why) &&
-         core::CheckPositive("prior-gyro-bias-std", prior_gyro_bias_std, why) &&
-         core::CheckPositive("prior-accel-bias-std", prior_accel_bias_std, why) &&
-         core::CheckPositive("divergence-position", divergence_position_m, why);
+const core::OptionTable<RunOptions>& RunOptions::Table() {
+  using core::Positive;
+  using O = RunOptions;
+  static const core::OptionTable<RunOptions> table = {
+      {"prior-rotation-std", &O::prior_rotation_std, Positive(), "rad"},
+      {"prior-position-std", &O::prior_position_std, Positive(), "m"},
+      {"prior-velocity-std", &O::prior_velocity_std, Positive(), "m/s"},
+      {"prior-gyro-bias-std", &O::prior_gyro_bias_std, Positive(), "rad/s"},
+      {"prior-accel-bias-std", &O::prior_accel_bias_std, Positive(), "m/s^2"},
+      {"divergence-position", &O::divergence_position_m, Positive(),
+       "position error that marks a trial diverged, m"},
+  };
+  return table;
 }
+
+bool RunOptions::IsValid(std::string* why) const { return core::CheckOptions(Table(), *this, why); }
 
 core::NavCovariance RunOptions::Prior() const {
   core::NavCovariance P = core::NavCovariance::Zero();

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_table.h"
 #include "core/types.h"
 #include "estimators/estimator.h"
 #include "estimators/estimator_options.h"
@@ -22,6 +23,8 @@ struct RunOptions {
   double prior_accel_bias_std = 1e-3;    ///< m/s^2, > 0
   double divergence_position_m = 100.0;  ///< position error that marks divergence, m, > 0
 
+  /// The command-line options' names, fields, ranges and help (trial_runner.cc).
+  static const core::OptionTable<RunOptions>& Table();
   /// True when every field is in range; otherwise says why.
   bool IsValid(std::string* why) const;
   /// The diagonal prior covariance.

@@ -3,14 +3,23 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/validation.h"
-
 namespace viomc::simulation {
 
+const core::OptionTable<CorruptionOptions>& CorruptionOptions::Table() {
+  using core::InRange;
+  using O = CorruptionOptions;
+  static const core::OptionTable<CorruptionOptions> table = {
+      {"sigma-px", &O::sigma_px, InRange(0.0, 100.0), "Gaussian pixel noise std sigma_p, px"},
+      {"drift-px", &O::drift_px, InRange(0.0, 100.0),
+       "per-frame track drift std sigma_b, px/frame"},
+      {"attribution", &O::attribution, InRange(0.0, 1.0),
+       "fraction eta of tracked features misattributed per frame, 0..1"},
+  };
+  return table;
+}
+
 bool CorruptionOptions::IsValid(std::string* why) const {
-  return core::CheckRange("sigma-px", sigma_px, 0.0, 100.0, why) &&
-         core::CheckRange("drift-px", drift_px, 0.0, 100.0, why) &&
-         core::CheckRange("attribution", attribution, 0.0, 1.0, why);
+  return core::CheckOptions(Table(), *this, why);
 }
 
 void PixelNoise::Apply(core::FeatureFrame* frame) {

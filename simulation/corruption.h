@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/option_table.h"
 #include "core/random.h"
 #include "core/types.h"
 
@@ -19,6 +20,8 @@ struct CorruptionOptions {
   double drift_px = 0.0;     ///< per-frame drift step std sigma_b, px/frame, [0, 100]
   double attribution = 0.0;  ///< fraction eta of tracked features misattributed per frame, [0, 1]
 
+  /// The command-line options' names, fields, ranges and help (corruption.cc).
+  static const core::OptionTable<CorruptionOptions>& Table();
   /// True when every field is in range; otherwise says why.
   bool IsValid(std::string* why) const;
 };

@@ -4,8 +4,15 @@
 
 namespace viomc::simulation {
 
+const core::OptionTable<PointCloudOptions>& PointCloudOptions::Table() {
+  static const core::OptionTable<PointCloudOptions> table = {
+      {"num-points", &PointCloudOptions::num_points, core::InRange(1, 1e6), "points in the cloud"},
+  };
+  return table;
+}
+
 bool PointCloudOptions::IsValid(std::string* why) const {
-  if (!core::CheckRange("num-points", num_points, 1, 1e6, why)) return false;
+  if (!core::CheckOptions(Table(), *this, why)) return false;
   for (int i = 0; i < 3; ++i) {
     if (!(box_min[i] < box_max[i])) {
       if (why) *why = "point box must satisfy min < max";

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_table.h"
 #include "core/random.h"
 #include "core/so3.h"
 
@@ -17,6 +18,8 @@ struct PointCloudOptions {
   Vec3 box_min{-10, -10, -5};  ///< lower corner of the box, m
   Vec3 box_max{10, 10, 5};     ///< upper corner of the box, m
 
+  /// The command-line options' names, fields, ranges and help (point_cloud.cc).
+  static const core::OptionTable<PointCloudOptions>& Table();
   /// True when the count is in range and box_min < box_max; otherwise says why.
   bool IsValid(std::string* why) const;
 };

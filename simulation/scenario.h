@@ -29,6 +29,14 @@ struct WorldOptions {
   TrackerOptions tracker;
   Vec3 gravity_s() const { return trajectory.gravity_s; }
 
+  /// Calls f(part) for each part with command-line options, in the order --help lists them.
+  template <class Self, class F>
+  static void ForEachTable(Self& self, F&& f) {
+    f(self.trajectory);
+    f(self.points);
+    f(self.tracker);
+  }
+
   /// True when every part is valid; otherwise says why.
   bool IsValid(std::string* why) const;
 };

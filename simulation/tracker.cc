@@ -8,8 +8,19 @@
 
 namespace viomc::simulation {
 
+const core::OptionTable<TrackerOptions>& TrackerOptions::Table() {
+  using O = TrackerOptions;
+  static const core::OptionTable<TrackerOptions> table = {
+      {"min-tracked", &O::min_tracked, core::CheckedAgainstAnotherField(),
+       "start new tracks when fewer than this are tracked"},
+      {"max-tracked", &O::max_tracked, core::InRange(1, 100000),
+       "at most this many tracks at once"},
+  };
+  return table;
+}
+
 bool TrackerOptions::IsValid(std::string* why) const {
-  return core::CheckRange("max-tracked", max_tracked, 1, 100000, why) &&
+  return core::CheckOptions(Table(), *this, why) &&
          core::CheckRange("min-tracked", min_tracked, 0, max_tracked, why) &&
          core::CheckPositive("min-depth", min_depth, why);
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/camera.h"
+#include "core/option_table.h"
 #include "core/random.h"
 #include "core/so3.h"
 #include "simulation/trajectory.h"
@@ -18,6 +19,8 @@ struct TrackerOptions {
   int max_tracked = 500;   ///< at most this many tracks at once, [1, 100000]
   double min_depth = 0.1;  ///< a point is visible only deeper than this in the camera, m, > 0
 
+  /// The command-line options' names, fields, ranges and help (tracker.cc).
+  static const core::OptionTable<TrackerOptions>& Table();
   /// True when the counts and depth are in range; otherwise says why.
   bool IsValid(std::string* why) const;
 };

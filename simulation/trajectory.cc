@@ -8,18 +8,31 @@
 
 namespace viomc::simulation {
 
+const core::OptionTable<TrajectoryOptions>& TrajectoryOptions::Table() {
+  using core::NonNegative;
+  using O = TrajectoryOptions;
+  static const core::OptionTable<TrajectoryOptions> table = {
+      {"duration", &O::duration_s, core::InRange(1e-3, 3600.0),
+       "trajectory length, s (whole 2.5 ms ticks)"},
+      {"sigma-alpha", &O::sigma_alpha, NonNegative(),
+       "per-tick random-walk step of the linear acceleration, m/s^2"},
+      {"sigma-omega", &O::sigma_omega, NonNegative(),
+       "per-tick random-walk step of the angular velocity, rad/s"},
+      {"brake-accel", &O::brake_accel, NonNegative(),
+       "position guard: inward acceleration when a wall is within braking distance, m/s^2 "
+       "(0: the flip rule alone)"},
+  };
+  return table;
+}
+
 bool TrajectoryOptions::IsValid(std::string* why) const {
-  using core::CheckNonNegative;
-  if (!core::CheckRange("duration", duration_s, 1e-3, 3600.0, why)) return false;
+  if (!core::CheckOptions(Table(), *this, why)) return false;
   const double ticks = duration_s * core::kNsPerSecond / core::kImuPeriodNs;
   if (std::abs(ticks - std::round(ticks)) > 1e-6) {
     if (why) *why = "duration must be a whole number of 2.5 ms IMU ticks";
     return false;
   }
-  if (!CheckNonNegative("sigma-alpha", sigma_alpha, why)) return false;
-  if (!CheckNonNegative("sigma-omega", sigma_omega, why)) return false;
   if (!core::CheckPositive("angle-bound", angle_bound, why)) return false;
-  if (!CheckNonNegative("brake-accel", brake_accel, why)) return false;
   for (int i = 0; i < 3; ++i) {
     if (!(velocity_min[i] < velocity_max[i] && position_min[i] < position_max[i])) {
       if (why) *why = "trajectory bounds must satisfy min < max";

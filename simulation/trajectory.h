@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_table.h"
 #include "core/random.h"
 #include "core/so3.h"
 
@@ -31,6 +32,8 @@ struct TrajectoryOptions {
   double brake_accel = 5.0;
   Vec3 gravity_s{0, 0, -9.81};  ///< gravity in s, m/s^2
 
+  /// The command-line options' names, fields, ranges and help (trajectory.cc).
+  static const core::OptionTable<TrajectoryOptions>& Table();
   /// True when every field is in range; otherwise says why.
   bool IsValid(std::string* why) const;
   /// Number of IMU ticks (intervals) in the duration.

@@ -6,26 +6,9 @@
 #include <unordered_map>
 
 #include "core/time.h"
-#include "core/validation.h"
 #include "estimators/ekf/ekf_updater.h"
 
 namespace viomc::estimators::ekf {
-
-bool EkfOptions::IsValid(std::string* why) const {
-  using core::CheckRange;
-  return CheckRange("max-features", max_features, 1, 500, why) &&
-         CheckRange("max-groups", max_groups, 1, 200, why) &&
-         CheckRange("min-insert-batch", min_insert_batch, 1, max_features, why) &&
-         CheckRange("gate-probability", gate_probability, 1e-9, 1.0, why) &&
-         CheckRange("extrinsics-prior-std", extrinsics_prior_std, 1e-12, 1.0, why) &&
-         CheckRange("min-parallax-deg", min_parallax_deg, 1e-6, 89.9, why) &&
-         CheckRange("init-log-depth-std", init_log_depth_std, 1e-6, 10.0, why) &&
-         CheckRange("max-log-depth-std", max_log_depth_std, 1e-6, 10.0, why) &&
-         CheckRange("min-subfilter-updates", min_subfilter_updates, 0, 1000, why) &&
-         CheckRange("insert-log-depth-std-scale", insert_log_depth_std_scale, 1.0, 100.0, why) &&
-         core::CheckPositive("min-depth", min_depth, why) &&
-         CheckRange("max-depth", max_depth, min_depth * (1 + 1e-9), 1e9, why);
-}
 
 namespace {
 

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "core/option_table.h"
+
 namespace viomc::estimators::ekf {
 
 /// Options of `ekf`; reachable as --ekf.NAME and in the INI section [ekf].
@@ -26,6 +28,8 @@ struct EkfOptions {
   double min_depth = 0.1;    ///< features nearer than this are not initialized, m, > 0
   double max_depth = 100.0;  ///< nor farther than this, m, > min_depth
 
+  /// Every option's name, field, range and help (ekf_options.cc).
+  static const core::OptionTable<EkfOptions>& Table();
   /// True when every field is in range; otherwise says why (the message starts with the option).
   bool IsValid(std::string* why) const;
 };

@@ -25,34 +25,6 @@
 
 namespace viomc::estimators::swf {
 
-bool SwfOptions::IsValid(std::string* why) const {
-  using core::CheckRange;
-  if (loss != "huber" && loss != "cauchy" && loss != "none") {
-    if (why) *why = "loss must be huber, cauchy or none (got '" + loss + "')";
-    return false;
-  }
-  if (linear_solver != "dense-schur" && linear_solver != "sparse-schur") {
-    if (why)
-      *why = "linear-solver must be dense-schur or sparse-schur (got '" + linear_solver + "')";
-    return false;
-  }
-  return CheckRange("window-size", window_size, 2, 100, why) &&
-         CheckRange("min-keyframe-parallax-px", min_keyframe_parallax_px, 0, 1000, why) &&
-         CheckRange("max-keyframe-interval", max_keyframe_interval_s, 1e-6, 100, why) &&
-         CheckRange("min-keyframe-tracks", min_keyframe_tracks, 0, 100000, why) &&
-         CheckRange("max-landmarks", max_landmarks, 1, 100000, why) &&
-         CheckRange("min-track-views", min_track_views, 2, 100, why) &&
-         CheckRange("min-parallax-deg", min_parallax_deg, 1e-6, 89.9, why) &&
-         core::CheckPositive("min-depth", min_depth, why) &&
-         CheckRange("max-depth", max_depth, min_depth * (1 + 1e-9), 1e9, why) &&
-         CheckRange("loss-scale", loss_scale, 1e-9, 1e6, why) &&
-         CheckRange("gate-probability", gate_probability, 1e-9, 1.0, why) &&
-         CheckRange("max-iterations", max_iterations, 1, 1000, why) &&
-         CheckRange("function-tolerance", function_tolerance, 1e-16, 1.0, why) &&
-         core::CheckPositive("reintegrate-gyro-bias", reintegrate_gyro_bias, why) &&
-         core::CheckPositive("reintegrate-accel-bias", reintegrate_accel_bias, why);
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -123,9 +95,9 @@ class Swf::Impl {
  public:
   Impl(const SensorModel& sensors, const SwfOptions& options)
       : sensors_(sensors), options_(options) {
-    if (options_.loss == "huber") {
+    if (options_.loss == Loss::kHuber) {
       loss_ = std::make_unique<ceres::HuberLoss>(options_.loss_scale);
-    } else if (options_.loss == "cauchy") {
+    } else if (options_.loss == Loss::kCauchy) {
       loss_ = std::make_unique<ceres::CauchyLoss>(options_.loss_scale);
     }
     triangulation_.min_parallax_rad = options_.min_parallax_deg * M_PI / 180.0;
@@ -561,8 +533,8 @@ void Swf::Impl::RestoreSolveStart() {
 int Swf::Impl::Solve() {
   KeepSolveStart();
   ceres::Solver::Options o;
-  o.linear_solver_type =
-      options_.linear_solver == "sparse-schur" ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
+  o.linear_solver_type = options_.linear_solver == LinearSolver::kSparseSchur ? ceres::SPARSE_SCHUR
+                                                                              : ceres::DENSE_SCHUR;
   o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   o.max_num_iterations = options_.max_iterations;
   o.function_tolerance = options_.function_tolerance;

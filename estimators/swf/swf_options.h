@@ -3,7 +3,15 @@
 
 #include <string>
 
+#include "core/option_table.h"
+
 namespace viomc::estimators::swf {
+
+/// Robust loss of the pixel residuals (named on the command line by SwfOptions::Table()).
+enum class Loss { kHuber, kCauchy, kNone };
+
+/// Ceres' linear solver (named on the command line by SwfOptions::Table()).
+enum class LinearSolver { kDenseSchur, kSparseSchur };
 
 /// Options of `swf`; reachable as --swf.NAME and in the INI section [swf].
 struct SwfOptions {
@@ -20,14 +28,14 @@ struct SwfOptions {
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0
   double max_depth = 100.0;       ///< farthest accepted landmark depth, m, > min_depth
-  std::string loss = "huber";     ///< robust loss of the pixel residuals: huber, cauchy or none
+  Loss loss = Loss::kHuber;       ///< robust loss of the pixel residuals
   double loss_scale = 2.0;        ///< where the loss bends, in units of assumed_sigma_px, (0, 1e6]
   double gate_probability = 0.997;  ///< chi-square (2 dof) probability of the post-solve test,
                                     ///< (0, 1]; 1 disables it
   // Marginalization and solver.
   bool marginalize = true;  ///< marginalize the oldest state into a linear prior; false drops it
-  std::string linear_solver = "dense-schur";  ///< dense-schur or sparse-schur (SuiteSparse)
-  int max_iterations = 10;                    ///< solver iterations per frame, [1, 1000]
+  LinearSolver linear_solver = LinearSolver::kDenseSchur;  ///< sparse-schur needs SuiteSparse
+  int max_iterations = 10;  ///< solver iterations per frame, [1, 1000]
   /// Stop when an iteration lowers the cost by less than this fraction, [1e-16, 1] (Ceres'
   /// default). Looser values save iterations but leave the window under-converged at the
   /// linearization point of the next prior (1e-3 raised the ATE threefold on the default world).
@@ -36,6 +44,8 @@ struct SwfOptions {
                                          ///< from its linearization point, rad/s, > 0
   double reintegrate_accel_bias = 1e-2;  ///< likewise for b_a, m/s^2, > 0
 
+  /// Every option's name, field, range and help (swf_options.cc).
+  static const core::OptionTable<SwfOptions>& Table();
   /// True when every field is in range; otherwise says why (the message starts with the option).
   bool IsValid(std::string* why) const;
 };

@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
+#include "core/option_table.h"
+
 namespace viomc::experiments {
 
 namespace po = boost::program_options;
@@ -26,6 +29,38 @@ const std::vector<Command>& Commands();
 bool ParseCommandLine(const std::vector<std::string>& args, const std::string& usage,
                       const po::options_description& options, po::variables_map* vm,
                       const po::positional_options_description* positional = nullptr);
+
+/// Adds every option of T::Table() as --PREFIX + name (with PREFIX "ekf.", the INI section [ekf]
+/// reaches it too), bound to its field of *object. The default shown is the field's value as
+/// core::OptionText writes it (0.1, not 0.10000000000000001). An enum option takes one of its
+/// names; any other text throws core::InvalidInput("--NAME must be a, b or c (got 'x')").
+template <class T>
+void AddTableOptions(po::options_description* desc, T* object, const std::string& prefix = "") {
+  auto add = desc->add_options();
+  for (const core::Option<T>& option : T::Table()) {
+    const std::string name = prefix + option.name, text = core::OptionText(option, *object);
+    std::visit(
+        [&](const auto& field) {
+          if constexpr (std::is_member_object_pointer_v<std::decay_t<decltype(field)>>) {
+            auto& value = object->*field;
+            add(name.c_str(), po::value(&value)->default_value(value, text), option.help);
+          } else {
+            const std::string help =
+                std::string(option.help) + (*option.help ? " " : "") + core::JoinNames(field.names);
+            auto set = [object, field, name](const std::string& given) {
+              const int value = core::FindName(field.names, given);
+              if (value < 0) {
+                throw core::InvalidInput("--" + core::NotANameMessage(name, field.names, given));
+              }
+              field.set(object, value);
+            };
+            add(name.c_str(), po::value<std::string>()->default_value(text)->notifier(set),
+                help.c_str());
+          }
+        },
+        option.field);
+  }
+}
 
 /// Throws core::InvalidInput("--NAME: why") unless ok.
 void Require(bool ok, const std::string& option, const std::string& why);

@@ -9,12 +9,12 @@
 
 namespace viomc::experiments {
 
-/// Adds --world-seed, --duration, --num-points, --sigma-alpha, --sigma-omega, --min-tracked,
-/// --max-tracked. The seed is kept as text in *world_seed_text and parsed by FinishWorldOptions.
+/// Adds --world-seed and the options of the world's parts (WorldOptions::ForEachTable). The seed
+/// is kept as text in *world_seed_text and parsed by FinishWorldOptions.
 void AddWorldOptions(po::options_description* desc, simulation::WorldOptions* world,
                      std::string* world_seed_text);
 
-/// Adds the IMU noise densities (Kalibr names) and --sigma-px, --drift-px, --attribution.
+/// Adds the corruption options (--sigma-px, ...) and the IMU noise densities (Kalibr names).
 void AddTrialOptions(po::options_description* desc, simulation::TrialOptions* trial);
 
 /// Parses the seed and validates the world; throws core::InvalidInput naming the option.

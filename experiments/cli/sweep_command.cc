@@ -4,7 +4,7 @@
 
 #include <csignal>
 #include <iostream>
-#include <set>
+#include <map>
 
 #include "core/errors.h"
 #include "core/text_io.h"
@@ -46,43 +46,20 @@ void InstallStopHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-/// Options that do not change any result: they stay out of the manifest's configuration.
-const std::set<std::string>& NotConfiguration() {
-  static const std::set<std::string> names = {"out",      "jobs",       "resume",
-                                              "shard",    "num-shards", "config",
-                                              "help",     "progress",   "checkpoint-interval",
-                                              "sigma-px", "drift-px",   "attribution"};
-  return names;
-}
-
-/// Canonical text of a parsed option value.
-std::string ValueText(const std::string& name, const boost::any& value) {
-  std::string s;
-  if (auto* d = boost::any_cast<double>(&value)) {
-    core::AppendNumber(&s, *d);
-  } else if (auto* i = boost::any_cast<int>(&value)) {
-    core::AppendNumber(&s, static_cast<long long>(*i));
-  } else if (auto* l = boost::any_cast<long>(&value)) {
-    core::AppendNumber(&s, static_cast<long long>(*l));
-  } else if (auto* ll = boost::any_cast<long long>(&value)) {
-    core::AppendNumber(&s, *ll);
-  } else if (auto* u = boost::any_cast<unsigned>(&value)) {
-    s = std::to_string(*u);
-  } else if (auto* ul = boost::any_cast<unsigned long>(&value)) {
-    s = std::to_string(*ul);
-  } else if (auto* ull = boost::any_cast<unsigned long long>(&value)) {
-    s = std::to_string(*ull);
-  } else if (auto* b = boost::any_cast<bool>(&value)) {
-    s = *b ? "true" : "false";
-  } else if (auto* f = boost::any_cast<float>(&value)) {
-    core::AppendNumber(&s, static_cast<double>(*f));
-  } else if (auto* text = boost::any_cast<std::string>(&value)) {
-    s = *text;
-  } else {
-    throw std::logic_error("viomc sweep: option --" + name +
-                           " has a type the manifest cannot record");
-  }
-  return s;
+/// The options that change results, by command-line name, as their tables write them; RunSweep
+/// adds the sweep's own (preset, estimators, trials, seeds, duration, assumed-sigma-scale). The
+/// corruption options are left out: each setting of the preset sets them.
+std::map<std::string, std::string> Configuration(const SweepOptions& options) {
+  std::map<std::string, std::string> texts;
+  simulation::WorldOptions::ForEachTable(
+      options.world, [&](const auto& part) { core::AppendOptionTexts(part, "", &texts); });
+  core::AppendOptionTexts(options.trial.imu, "", &texts);
+  core::AppendOptionTexts(options.run, "", &texts);
+  estimators::EstimatorOptions::ForEach(
+      options.estimator, [&](const std::string& name, const char*, const auto& member) {
+        core::AppendOptionTexts(member, name + ".", &texts);
+      });
+  return texts;
 }
 
 std::vector<std::string> SplitList(const std::string& text) {
@@ -146,8 +123,9 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   }
   Require(vm.count("preset") > 0, "preset", "is required (valid: " + presets + ")");
   Require(!out_dir.empty(), "out", "is required");
-  for (const char* name : {"sigma-px", "drift-px", "attribution"}) {
-    Require(vm[name].defaulted(), name, "is set by each setting of the preset in a sweep");
+  for (const auto& option : simulation::CorruptionOptions::Table()) {
+    Require(vm[option.name].defaulted(), option.name,
+            "is set by each setting of the preset in a sweep");
   }
   if (progress == "auto") {
     options.progress = ProgressMode::kAuto;
@@ -171,10 +149,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   FinishTrialOptions(options.trial);
   FinishEstimatorOptions(options.estimator, options.run);
   options.seed = ParseSeed(seed, "seed");
-  for (const auto& [name, value] : vm) {
-    if (NotConfiguration().count(name)) continue;
-    options.configuration[name] = ValueText(name, value.value());
-  }
+  options.configuration = Configuration(options);
   options.program_version = VIOMC_VERSION;
   options.git_commit = VIOMC_GIT_COMMIT;
   options.stop = &g_stop;

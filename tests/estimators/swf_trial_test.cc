@@ -167,7 +167,7 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   }
   std::string why;
   options = EstimatorOptions{};
-  options.swf.loss = "l1";
+  options.swf.loss = static_cast<Loss>(7);  // not an enumerator
   EXPECT_FALSE(options.IsValid(&why));
   EXPECT_EQ(why.rfind("swf.loss must be", 0), 0u) << why;
 }

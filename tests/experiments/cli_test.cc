@@ -144,5 +144,43 @@ TEST(Cli, ConfigFileSuppliesOptions) {
   EXPECT_EQ(RunViomc("simulate --out " + TempPath("config2") + " --config " + ini).exit_code, 2);
 }
 
+TEST(Cli, EstimatorOptionsComeFromTheirSectionOfTheConfigFile) {
+  const std::string ini = TempPath("estimators.ini");
+  const std::string out = TempPath("estimators_ini");
+  // Section [swf] reaches --swf.loss; a name that is not an enumerator is refused by name.
+  std::ofstream(ini) << "[swf]\nwindow-size = 5\nloss = l1\n";
+  auto r = RunViomc("run --estimator swf --duration 1 --out " + out + " --config " + ini);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "viomc run: --swf.loss must be huber, cauchy or none (got 'l1')\n");
+  std::ofstream(ini) << "[ekf]\nmax-features = 0\n";
+  r = RunViomc("run --duration 1 --out " + out + " --config " + ini);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "viomc run: --ekf.max-features must be in [1, 500] (got 0)\n");
+  r = RunViomc("run --estimator swf --duration 1 --out " + out + " --swf.linear-solver cg");
+  EXPECT_EQ(r.err,
+            "viomc run: --swf.linear-solver must be dense-schur or sparse-schur (got 'cg')\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, HelpShowsDefaultsAsWrittenAndEnumNames) {
+  for (const char* command : {"simulate", "run", "sweep"}) {
+    const auto r = RunViomc(std::string(command) + " --help");
+    ASSERT_EQ(r.exit_code, 0) << command;
+    EXPECT_NE(r.out.find("--sigma-alpha arg (=0.1) "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--gyroscope-random-walk arg (=5e-06) "), std::string::npos) << r.out;
+    // No default printed with the 17 digits of a binary double.
+    EXPECT_EQ(r.out.find("00000000"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("99999999"), std::string::npos) << r.out;
+  }
+  const std::string help = RunViomc("run --help").out;
+  for (const char* expected :
+       {"--ekf.min-depth arg (=0.1) ", "--swf.function-tolerance arg (=1e-06) ",
+        "--swf.marginalize arg (=true) ", "--swf.loss arg (=huber) ", "huber, cauchy or none",
+        "--swf.linear-solver arg (=dense-schur)", "dense-schur or sparse-schur",
+        "EKF (--ekf.NAME or [ekf] in --config)"}) {
+    EXPECT_NE(help.find(expected), std::string::npos) << expected << "\n" << help;
+  }
+}
+
 }  // namespace
 }  // namespace viomc::experiments
