@@ -2,6 +2,7 @@
 #include <Eigen/Geometry>
 #include <iostream>
 
+#include "core/option_table.h"
 #include "core/text_io.h"
 #include "core/time.h"
 #include "core/tum_io.h"
@@ -76,8 +77,9 @@ int RunRun(const std::vector<std::string>& args) {
   double assumed_sigma_px = 1.0;
   po::options_description desc("viomc run");
   auto add = desc.add_options();
-  add("estimator", po::value(&estimator)->default_value(estimator),
-      "estimator to run (ekf or swf)");
+  const std::string estimator_help =
+      "estimator to run (" + core::JoinNames(estimators::EstimatorNames()) + ")";
+  add("estimator", po::value(&estimator)->default_value(estimator), estimator_help.c_str());
   add("out", po::value(&out_dir), "folder to create for estimate.tum, states.csv, metrics.json");
   add("seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)");
   add("assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
