@@ -180,6 +180,18 @@ TEST(Cli, HelpShowsDefaultsAsWrittenAndEnumNames) {
         "EKF (--ekf.NAME or [ekf] in --config)"}) {
     EXPECT_NE(help.find(expected), std::string::npos) << expected << "\n" << help;
   }
+  // Every estimator the factory knows has its section of options.
+  const std::string err = RunViomc("run --estimator nope --out " + TempPath("nope")).err;
+  const size_t valid = err.find("(valid: ");
+  ASSERT_NE(valid, std::string::npos) << err;
+  std::stringstream names(err.substr(valid + 8, err.find(')', valid) - valid - 8));
+  int sections = 0;
+  for (std::string name; std::getline(names >> std::ws, name, ',');) {
+    EXPECT_NE(help.find("(--" + name + ".NAME or [" + name + "] in --config)"), std::string::npos)
+        << name;
+    ++sections;
+  }
+  EXPECT_GE(sections, 2);
 }
 
 }  // namespace
