@@ -3,6 +3,7 @@ add_library(viomc_estimators
   factory.cc
   triangulation.cc
   ekf/ekf.cc
+  ekf/ekf_options.cc
   ekf/ekf_measurement.cc
   ekf/ekf_propagator.cc
   ekf/ekf_state.cc
@@ -16,6 +17,7 @@ add_library(viomc_estimators
   factors/reprojection_factor.cc
   factors/schur_complement.cc
   swf/swf.cc
+  swf/swf_options.cc
   swf/window.cc
 )
 find_package(Ceres REQUIRED)
