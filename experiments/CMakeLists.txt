@@ -3,7 +3,10 @@ add_library(viomc_experiments
   trial_runner.cc
   sweep_presets.cc
   sweep.cc
-  result_store.cc
+  exact_sums.cc
+  checkpoint.cc
+  manifest.cc
+  result_files.cc
 )
 target_link_libraries(viomc_experiments PUBLIC viomc_simulation viomc_estimators viomc_evaluation
                       Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

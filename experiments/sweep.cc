@@ -355,65 +355,6 @@ bool SweepOptions::IsValid(std::string* why) const {
   return true;
 }
 
-std::string EstimatorTiming::BriefReport() const {
-  std::ostringstream out;
-  out.precision(3);
-  out << estimator << ": " << trials << " trials, median " << median_trial_s << " s per trial, "
-      << median_frame_ms << " ms per frame";
-  return out.str();
-}
-
-namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + h, v.end());
-  const double upper = v[h];
-  if (v.size() % 2) return upper;
-  return 0.5 * (*std::max_element(v.begin(), v.begin() + h) + upper);
-}
-
-/// The per-estimator medians of every trial in `dir`, appended to its timings.csv (written by
-/// WriteResultFiles just before) as the rows EstimatorTiming describes.
-std::vector<EstimatorTiming> AppendTimingMedians(const std::string& dir, const Manifest& manifest) {
-  const size_t n = manifest.estimators.size();
-  std::vector<std::vector<double>> trial_s(n), frame_ms(n), frames(n);
-  for (const SweepSetting& setting : manifest.settings) {
-    const SettingResults results = LoadSettingResults(dir, setting.index, manifest.estimators);
-    for (const TrialRow& r : results.rows) {
-      const size_t e = static_cast<size_t>(
-          std::find(manifest.estimators.begin(), manifest.estimators.end(), r.estimator) -
-          manifest.estimators.begin());
-      if (e == n) continue;
-      trial_s[e].push_back(r.wall_time_s);
-      frames[e].push_back(static_cast<double>(r.frames));
-      if (r.frames > 0) frame_ms[e].push_back(1e3 * r.wall_time_s / r.frames);
-    }
-  }
-  std::vector<EstimatorTiming> timings(n);
-  std::string rows;
-  for (size_t e = 0; e < n; ++e) {
-    EstimatorTiming& t = timings[e];
-    t.estimator = manifest.estimators[e];
-    t.trials = static_cast<int>(trial_s[e].size());
-    t.median_trial_s = Median(trial_s[e]);
-    t.median_frame_ms = Median(frame_ms[e]);
-    t.median_frames = Median(frames[e]);
-    rows += "all,all," + t.estimator + ",median";
-    for (double v : {t.median_trial_s, t.median_frames, t.median_frame_ms}) {
-      rows += ',';
-      core::AppendNumber(&rows, v);
-    }
-    rows += '\n';
-  }
-  const std::string path = dir + "/timings.csv";
-  core::WriteFileAtomic(path, core::ReadFile(path) + rows);
-  return timings;
-}
-
-}  // namespace
-
 std::string SweepResult::BriefReport() const {
   std::ostringstream out;
   out << units_run << " units run now (" << units_before << " already done) of " << units_total

@@ -12,7 +12,7 @@
 ///
 /// Shards: units are numbered u = p * trials + n (p the setting's position in the preset, n the
 /// trial), and shard i of n runs the units with u mod n = i, which spreads every setting over all
-/// shards. Results are folded per setting into exact integer sums (result_store.h), so threads,
+/// shards. Results are folded per setting into exact integer sums (exact_sums.h), so threads,
 /// shards and resumed runs give byte-identical files.
 #pragma once
 
@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "estimators/estimator_options.h"
-#include "experiments/result_store.h"
+#include "experiments/result_files.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 
@@ -65,21 +65,6 @@ struct SweepOptions {
 
   /// True when every field is in range; otherwise says why (starting with the option name).
   bool IsValid(std::string* why) const;
-};
-
-/// How long one estimator took over the trials of a sweep folder. timings.csv ends with one
-/// such row per estimator: setting and setting_name "all", the estimator, trial "median",
-/// then the median over its trials of wall_time_s, frames and ms_per_frame (the median of each
-/// trial's wall time per frame; trials that processed no frame are left out of that one).
-struct EstimatorTiming {
-  std::string estimator;
-  int trials = 0;                ///< trials recorded (diverged ones included)
-  double median_trial_s = 0.0;   ///< median wall time per trial, s (NaN without trials)
-  double median_frame_ms = 0.0;  ///< median over trials of wall time per frame, ms
-  double median_frames = 0.0;    ///< median frames per trial
-
-  /// One line for a terminal, e.g. "swf: 40 trials, median 3.91 s per trial, 1.95 ms per frame".
-  std::string BriefReport() const;
 };
 
 /// What a sweep did.

@@ -1,8 +1,8 @@
 /// `viomc report`: the paper's figures, the estimators side by side and the paper's findings
 /// checked, from one sweep folder (SPEC.md sections 6, 8, 9).
 ///
-/// The work is split in two. This command reads the sweep with the result store's own parser
-/// (result_store.h): the manifest, and each setting's checkpoint in state/, which is the
+/// The work is split in two. This command reads the sweep with the sweep's own parsers
+/// (manifest.h, checkpoint.h): the manifest, and each setting's checkpoint in state/, which is the
 /// authoritative copy of a sweep's results and the only one that exists for a sweep that was
 /// stopped before its first derived files were written. From the exact per-frame sums it derives
 /// what needs care or the project's own code:
@@ -41,7 +41,7 @@
 #include "evaluation/chi_square.h"
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/scenario_options.h"
-#include "experiments/result_store.h"
+#include "experiments/result_files.h"
 #include "simulation/trajectory.h"
 
 #ifndef VIOMC_REPORT_SCRIPT

@@ -7,9 +7,11 @@ viomc_add_test(viomc_eval_command_test SOURCES eval_command_test.cc
                LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(viomc_eval_command_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_eval_command_test viomc)
-# Sweeps: presets, the exact result store, the runner (threads, shards, resume) in-process.
+# Sweeps: presets, exact sums, checkpoints, manifests, the runner (threads, shards, resume) in-process.
 viomc_add_test(viomc_sweep_presets_test SOURCES sweep_presets_test.cc LIBS viomc_experiments)
-viomc_add_test(viomc_result_store_test SOURCES result_store_test.cc LIBS viomc_experiments)
+viomc_add_test(viomc_exact_sums_test SOURCES exact_sums_test.cc LIBS viomc_experiments)
+viomc_add_test(viomc_checkpoint_test SOURCES checkpoint_test.cc LIBS viomc_experiments)
+viomc_add_test(viomc_manifest_test SOURCES manifest_test.cc LIBS viomc_experiments)
 viomc_add_test(viomc_sweep_test SOURCES sweep_test.cc LIBS viomc_experiments)
 # `viomc sweep` / `viomc merge` end to end: bad input, SIGKILL and Ctrl-C then --resume, shards.
 viomc_add_test(viomc_sweep_command_test SOURCES sweep_command_test.cc)

@@ -1,0 +1,191 @@
+#include "experiments/checkpoint.h"
+
+#include <algorithm>
+#include <charconv>
+#include <filesystem>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/text_io.h"
+
+namespace viomc::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using core::InvalidInput;
+constexpr const char* kStateMagic = "viomc-setting-state 1";
+
+/// A double from text written by core::AppendNumber ("nan" and "inf" included).
+double ParseNumber(std::string_view text, const std::string& where) {
+  double v = 0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (!text.empty() && text[0] == '-' && text.size() > 1 && text[1] == 'n') ++begin;  // "-nan"
+  const auto r = std::from_chars(begin, end, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end) {
+    throw InvalidInput(where + ": '" + std::string(text) + "' is not a number");
+  }
+  return v;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+/// Splits "KEY VALUE" and checks the key.
+std::string Field(const std::string& line, const std::string& key, const std::string& where) {
+  if (line.rfind(key + " ", 0) != 0 && line != key) {
+    throw InvalidInput(where + ": expected '" + key + "', found '" + line.substr(0, 40) + "'");
+  }
+  return line.size() > key.size() ? line.substr(key.size() + 1) : std::string();
+}
+
+std::string RowStateLine(const TrialRow& r) {
+  std::string s = r.estimator + ",";
+  core::AppendNumber(&s, static_cast<long long>(r.trial));
+  for (double v : {r.ate_se3_rmse, r.ate_posyaw_rmse, r.ate_none_rmse, r.rpe_trans_rmse,
+                   r.rpe_rot_rmse_deg, r.scale_factor, r.nees_pose_mean, r.nees_state_mean,
+                   r.nees_pose_in_band, r.final_position_error_m}) {
+    s += ',';
+    core::AppendNumber(&s, v);
+  }
+  s += ',';
+  core::AppendNumber(&s, r.frames);
+  s += ',';
+  core::AppendNumber(&s, r.features_in_state_mean);
+  s += ',';
+  core::AppendNumber(&s, r.gating_rejections);
+  s += r.diverged ? ",1," : ",0,";
+  s += r.diverged_reason + ",";
+  core::AppendNumber(&s, r.wall_time_s);
+  return s;
+}
+
+TrialRow ParseRowStateLine(const std::string& line, const std::string& where) {
+  const auto f = core::SplitFields(line, ',');
+  if (f.size() != 18) throw InvalidInput(where + ": a row needs 18 fields");
+  TrialRow r;
+  r.estimator = std::string(f[0]);
+  r.trial = static_cast<int>(core::ParseInteger(f[1], where, "trial"));
+  double* values[10] = {&r.ate_se3_rmse,          &r.ate_posyaw_rmse,  &r.ate_none_rmse,
+                        &r.rpe_trans_rmse,        &r.rpe_rot_rmse_deg, &r.scale_factor,
+                        &r.nees_pose_mean,        &r.nees_state_mean,  &r.nees_pose_in_band,
+                        &r.final_position_error_m};
+  for (int i = 0; i < 10; ++i) *values[i] = ParseNumber(f[2 + i], where);
+  r.frames = core::ParseInteger(f[12], where, "frames");
+  r.features_in_state_mean = ParseNumber(f[13], where);
+  r.gating_rejections = core::ParseInteger(f[14], where, "gating rejections");
+  r.diverged = f[15] == "1";
+  r.diverged_reason = std::string(f[16]);
+  r.wall_time_s = ParseNumber(f[17], where);
+  return r;
+}
+
+}  // namespace
+
+int EstimatorPosition(const std::vector<std::string>& estimators, const std::string& name,
+                      const std::string& where) {
+  const auto it = std::find(estimators.begin(), estimators.end(), name);
+  if (it == estimators.end()) throw InvalidInput(where + ": unknown estimator '" + name + "'");
+  return static_cast<int>(it - estimators.begin());
+}
+
+void SettingResults::Merge(const SettingResults& other, const std::string& where) {
+  if (other.estimators != estimators) throw InvalidInput(where + ": different estimators");
+  for (int t : other.trials_done) {
+    if (trials_done.count(t)) {
+      throw InvalidInput(where + ": trial " + std::to_string(t) + " of setting " +
+                         std::to_string(setting_index) + " is already in another shard");
+    }
+  }
+  trials_done.insert(other.trials_done.begin(), other.trials_done.end());
+  rows.insert(rows.end(), other.rows.begin(), other.rows.end());
+  sums.resize(estimators.size());
+  for (size_t e = 0; e < other.sums.size(); ++e) sums[e].Add(other.sums[e]);
+}
+
+std::string SerializeSettingResults(const SettingResults& results) {
+  std::string out = std::string(kStateMagic) + "\nsetting " + std::to_string(results.setting_index);
+  out += "\nestimators ";
+  for (size_t i = 0; i < results.estimators.size(); ++i) {
+    out += (i ? "," : "") + results.estimators[i];
+  }
+  out += "\ntrials";
+  for (int t : results.trials_done) out += " " + std::to_string(t);
+  out += "\nrows " + std::to_string(results.rows.size()) + "\n";
+  std::vector<TrialRow> rows = results.rows;
+  std::sort(rows.begin(), rows.end(), [&](const TrialRow& a, const TrialRow& b) {
+    const int ea = EstimatorPosition(results.estimators, a.estimator, "state");
+    const int eb = EstimatorPosition(results.estimators, b.estimator, "state");
+    return std::tie(ea, a.trial) < std::tie(eb, b.trial);
+  });
+  for (const TrialRow& r : rows) out += RowStateLine(r) + "\n";
+  for (size_t e = 0; e < results.estimators.size(); ++e) {
+    const ExactSums empty;
+    const ExactSums& s = e < results.sums.size() ? results.sums[e] : empty;
+    out += "sums " + results.estimators[e] + " " + std::to_string(s.frames.size()) + "\n";
+    for (const FrameSums& f : s.frames) out += FrameSumsText(f) + "\n";
+  }
+  return out + "end\n";
+}
+
+SettingResults ParseSettingResults(const std::string& text, const std::string& where) {
+  const std::vector<std::string> lines = Lines(text);
+  size_t i = 0;
+  auto next = [&]() -> const std::string& {
+    if (i >= lines.size()) throw InvalidInput(where + ": truncated");
+    return lines[i++];
+  };
+  if (next() != kStateMagic) throw InvalidInput(where + ": not a viomc setting checkpoint");
+  SettingResults r;
+  r.setting_index =
+      static_cast<int>(core::ParseInteger(Field(next(), "setting", where), where, "setting"));
+  // The split fields view these strings, so they must outlive the loops.
+  const std::string estimators_line = Field(next(), "estimators", where);
+  for (auto name : core::SplitFields(estimators_line, ',')) r.estimators.emplace_back(name);
+  const std::string trials_line = Field(next(), "trials", where);
+  for (auto t : core::SplitFields(trials_line, 0)) {
+    r.trials_done.insert(static_cast<int>(core::ParseInteger(t, where, "trial")));
+  }
+  const long long rows = core::ParseInteger(Field(next(), "rows", where), where, "rows");
+  for (long long k = 0; k < rows; ++k) r.rows.push_back(ParseRowStateLine(next(), where));
+  for (const std::string& name : r.estimators) {
+    const std::string sums_line = Field(next(), "sums", where);
+    const auto f = core::SplitFields(sums_line, ' ');
+    if (f.size() != 2 || f[0] != name) throw InvalidInput(where + ": expected sums of " + name);
+    const long long frames = core::ParseInteger(f[1], where, "frames");
+    ExactSums s;
+    for (long long k = 0; k < frames; ++k) s.frames.push_back(ParseFrameSums(next(), where));
+    r.sums.push_back(std::move(s));
+  }
+  if (next() != "end") throw InvalidInput(where + ": missing end");
+  return r;
+}
+
+std::string SettingStatePath(const std::string& dir, int setting_index) {
+  return dir + "/state/setting-" + std::to_string(setting_index) + ".txt";
+}
+
+SettingResults LoadSettingResults(const std::string& dir, int setting_index,
+                                  const std::vector<std::string>& estimators) {
+  const std::string path = SettingStatePath(dir, setting_index);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    SettingResults empty;
+    empty.setting_index = setting_index;
+    empty.estimators = estimators;
+    empty.sums.resize(estimators.size());
+    return empty;
+  }
+  SettingResults r = ParseSettingResults(core::ReadFile(path), path);
+  if (r.setting_index != setting_index || r.estimators != estimators) {
+    throw InvalidInput(path + ": belongs to another setting or estimator list");
+  }
+  return r;
+}
+
+}  // namespace viomc::experiments
