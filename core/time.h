@@ -12,6 +12,8 @@ constexpr int64_t kNsPerSecond = 1'000'000'000;
 constexpr int64_t kImuPeriodNs = 2'500'000;
 /// Camera frames fall on every kImuTicksPerFrame-th IMU tick (25 Hz on 400 Hz).
 constexpr int64_t kImuTicksPerFrame = 16;
+/// The camera frame period: frame f is at f * kFramePeriodNs (40 ms).
+constexpr int64_t kFramePeriodNs = kImuTicksPerFrame * kImuPeriodNs;
 
 /// Nanoseconds to seconds.
 inline double ToSeconds(int64_t t_ns) { return static_cast<double>(t_ns) * 1e-9; }

@@ -1,5 +1,6 @@
 # The experiment library: trial runner (and later sweeps, result store, report).
 add_library(viomc_experiments
+  trial_metrics.cc
   trial_runner.cc
   sweep_presets.cc
   sweep.cc

@@ -1,7 +1,6 @@
 #include "experiments/checkpoint.h"
 
 #include <algorithm>
-#include <charconv>
 #include <filesystem>
 #include <sstream>
 
@@ -14,19 +13,6 @@ namespace {
 namespace fs = std::filesystem;
 using core::InvalidInput;
 constexpr const char* kStateMagic = "viomc-setting-state 1";
-
-/// A double from text written by core::AppendNumber ("nan" and "inf" included).
-double ParseNumber(std::string_view text, const std::string& where) {
-  double v = 0;
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (!text.empty() && text[0] == '-' && text.size() > 1 && text[1] == 'n') ++begin;  // "-nan"
-  const auto r = std::from_chars(begin, end, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != end) {
-    throw InvalidInput(where + ": '" + std::string(text) + "' is not a number");
-  }
-  return v;
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -44,44 +30,27 @@ std::string Field(const std::string& line, const std::string& key, const std::st
   return line.size() > key.size() ? line.substr(key.size() + 1) : std::string();
 }
 
+/// A checkpoint's row: estimator, trial, the metric fields, wall time.
 std::string RowStateLine(const TrialRow& r) {
   std::string s = r.estimator + ",";
   core::AppendNumber(&s, static_cast<long long>(r.trial));
-  for (double v : {r.ate_se3_rmse, r.ate_posyaw_rmse, r.ate_none_rmse, r.rpe_trans_rmse,
-                   r.rpe_rot_rmse_deg, r.scale_factor, r.nees_pose_mean, r.nees_state_mean,
-                   r.nees_pose_in_band, r.final_position_error_m}) {
-    s += ',';
-    core::AppendNumber(&s, v);
-  }
+  AppendMetricFields(r.metrics, &s);
   s += ',';
-  core::AppendNumber(&s, r.frames);
-  s += ',';
-  core::AppendNumber(&s, r.features_in_state_mean);
-  s += ',';
-  core::AppendNumber(&s, r.gating_rejections);
-  s += r.diverged ? ",1," : ",0,";
-  s += r.diverged_reason + ",";
-  core::AppendNumber(&s, r.wall_time_s);
+  core::AppendNumber(&s, r.metrics.wall_time_s);
   return s;
 }
 
 TrialRow ParseRowStateLine(const std::string& line, const std::string& where) {
   const auto f = core::SplitFields(line, ',');
-  if (f.size() != 18) throw InvalidInput(where + ": a row needs 18 fields");
+  const size_t fields = MetricFieldCount() + 3;
+  if (f.size() != fields) {
+    throw InvalidInput(where + ": a row needs " + std::to_string(fields) + " fields");
+  }
   TrialRow r;
   r.estimator = std::string(f[0]);
   r.trial = static_cast<int>(core::ParseInteger(f[1], where, "trial"));
-  double* values[10] = {&r.ate_se3_rmse,          &r.ate_posyaw_rmse,  &r.ate_none_rmse,
-                        &r.rpe_trans_rmse,        &r.rpe_rot_rmse_deg, &r.scale_factor,
-                        &r.nees_pose_mean,        &r.nees_state_mean,  &r.nees_pose_in_band,
-                        &r.final_position_error_m};
-  for (int i = 0; i < 10; ++i) *values[i] = ParseNumber(f[2 + i], where);
-  r.frames = core::ParseInteger(f[12], where, "frames");
-  r.features_in_state_mean = ParseNumber(f[13], where);
-  r.gating_rejections = core::ParseInteger(f[14], where, "gating rejections");
-  r.diverged = f[15] == "1";
-  r.diverged_reason = std::string(f[16]);
-  r.wall_time_s = ParseNumber(f[17], where);
+  ParseMetricFields(f, 2, where, &r.metrics);
+  r.metrics.wall_time_s = ParseMetricNumber(f.back(), where);
   return r;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "experiments/exact_sums.h"
+#include "experiments/trial_metrics.h"
 
 namespace viomc::experiments {
 
@@ -19,17 +20,7 @@ namespace viomc::experiments {
 struct TrialRow {
   std::string estimator;
   int trial = 0;
-  double ate_se3_rmse = 0, ate_posyaw_rmse = 0, ate_none_rmse = 0;  ///< m
-  double rpe_trans_rmse = 0, rpe_rot_rmse_deg = 0;                  ///< m, deg (1 s pairs)
-  double scale_factor = 0;
-  double nees_pose_mean = 0, nees_state_mean = 0, nees_pose_in_band = 0;
-  double final_position_error_m = 0;
-  long long frames = 0;
-  double features_in_state_mean = 0;
-  long long gating_rejections = 0;
-  bool diverged = false;
-  std::string diverged_reason;  ///< no commas or line breaks (replaced when set)
-  double wall_time_s = 0;       ///< not deterministic: timings.csv only
+  TrialMetrics metrics;  ///< its wall_time_s is not deterministic: timings.csv only
 };
 
 /// Everything finished of one setting: the unit of checkpointing and merging.

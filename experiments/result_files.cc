@@ -44,31 +44,25 @@ void AppendDistribution(std::string* out, std::vector<double> values) {
   }
 }
 
-const char* kMetricNames[] = {
-    "ate_se3_rmse",     "ate_posyaw_rmse",        "rpe_trans_rmse",
-    "rpe_rot_rmse_deg", "scale_factor",           "nees_pose_mean",
-    "nees_state_mean",  "final_position_error_m", "features_in_state_mean"};
+/// The header of the columns SettingColumns writes.
+constexpr const char* kSettingHeader =
+    "setting,setting_name,sigma_px,drift_px,attribution,assumed_sigma_px";
 
-std::vector<double> MetricValues(const std::vector<const TrialRow*>& rows, int metric) {
+/// The values of one metric over the rows.
+std::vector<double> MetricValues(const std::vector<const TrialRow*>& rows,
+                                 const MetricColumn& metric) {
   std::vector<double> v;
-  for (const TrialRow* r : rows) {
-    const double values[9] = {
-        r->ate_se3_rmse,     r->ate_posyaw_rmse,        r->rpe_trans_rmse,
-        r->rpe_rot_rmse_deg, r->scale_factor,           r->nees_pose_mean,
-        r->nees_state_mean,  r->final_position_error_m, r->features_in_state_mean};
-    v.push_back(values[metric]);
-  }
+  for (const TrialRow* r : rows) v.push_back(metric.Value(r->metrics));
   return v;
 }
 
 std::string SummaryHeader() {
-  std::string h =
-      "setting,setting_name,sigma_px,drift_px,attribution,assumed_sigma_px,estimator,"
-      "trials,diverged";
-  for (const char* m : kMetricNames) {
+  std::string h = std::string(kSettingHeader) + ",estimator,trials,diverged";
+  for (const MetricColumn& m : TrialMetricColumns()) {
+    if (!m.summarized) continue;
     for (const char* s :
          {"n", "mean", "std", "median", "q1", "q3", "whisker_low", "whisker_high", "fliers"}) {
-      h += std::string(",") + m + "_" + s;
+      h += std::string(",") + m.name + "_" + s;
     }
   }
   h += ",tail_k,tail_n,tail_fraction,tail_lower,tail_upper";
@@ -96,15 +90,17 @@ std::string SummaryLine(const std::vector<const TrialRow*>& rows, const ExactSum
                         SettingSummary* brief) {
   std::string line;
   int diverged = 0;
-  for (const TrialRow* r : rows) diverged += r->diverged;
+  for (const TrialRow* r : rows) diverged += r->metrics.diverged;
   line += ',';
   core::AppendNumber(&line, static_cast<long long>(rows.size()));
   line += ',';
   core::AppendNumber(&line, static_cast<long long>(diverged));
-  for (int m = 0; m < 9; ++m) AppendDistribution(&line, MetricValues(rows, m));
+  for (const MetricColumn& m : TrialMetricColumns()) {
+    if (m.summarized) AppendDistribution(&line, MetricValues(rows, m));
+  }
   std::vector<double> ate;
-  for (double v : MetricValues(rows, 0)) {
-    if (std::isfinite(v)) ate.push_back(v);
+  for (const TrialRow* r : rows) {
+    if (std::isfinite(r->metrics.ate_se3_rmse)) ate.push_back(r->metrics.ate_se3_rmse);
   }
   const evaluation::BinomialProportion tail = evaluation::TailProbability(ate, 2.0);
   line += ',';
@@ -187,10 +183,7 @@ std::string SettingSummary::BriefReport() const {
 std::vector<SettingSummary> WriteResultFiles(const std::string& dir, const Manifest& manifest,
                                              bool complete) {
   std::string trials =
-      "setting,setting_name,sigma_px,drift_px,attribution,assumed_sigma_px,estimator,trial,seed,"
-      "ate_se3_rmse,ate_posyaw_rmse,ate_none_rmse,rpe_trans_rmse,rpe_rot_rmse_deg,scale_factor,"
-      "nees_pose_mean,nees_state_mean,nees_pose_in_band,final_position_error_m,frames,"
-      "features_in_state_mean,gating_rejections,diverged,diverged_reason\n";
+      std::string(kSettingHeader) + ",estimator,trial,seed" + MetricFieldsHeader() + "\n";
   std::string timings = "setting,setting_name,estimator,trial,wall_time_s,frames,ms_per_frame\n";
   std::string summary = SummaryHeader();
   std::vector<SettingSummary> briefs;
@@ -212,19 +205,12 @@ std::vector<SettingSummary> WriteResultFiles(const std::string& dir, const Manif
         std::string line = columns + "," + r->estimator + ",";
         core::AppendNumber(&line, static_cast<long long>(r->trial));
         line += "," + std::to_string(manifest.seed);
-        for (double v : {r->ate_se3_rmse, r->ate_posyaw_rmse, r->ate_none_rmse, r->rpe_trans_rmse,
-                         r->rpe_rot_rmse_deg, r->scale_factor, r->nees_pose_mean,
-                         r->nees_state_mean, r->nees_pose_in_band, r->final_position_error_m}) {
-          line += ',' + Num(v);
-        }
-        line += "," + std::to_string(r->frames) + "," + Num(r->features_in_state_mean) + "," +
-                std::to_string(r->gating_rejections) + (r->diverged ? ",1," : ",0,") +
-                r->diverged_reason + "\n";
-        trials += line;
+        AppendMetricFields(r->metrics, &line);
+        trials += line + "\n";
+        const TrialMetrics& m = r->metrics;
         timings += std::to_string(setting.index) + "," + setting.name + "," + r->estimator + "," +
-                   std::to_string(r->trial) + "," + Num(r->wall_time_s) + "," +
-                   std::to_string(r->frames) + "," +
-                   Num(r->frames ? 1e3 * r->wall_time_s / r->frames : kNaN) + "\n";
+                   std::to_string(r->trial) + "," + Num(m.wall_time_s) + "," +
+                   std::to_string(m.frames) + "," + Num(m.WallTimePerFrameMs()) + "\n";
       }
       // Per-frame sufficient statistics of this setting and estimator.
       std::string stats = "frame,timestamp_ns,count";
@@ -235,7 +221,7 @@ std::vector<SettingSummary> WriteResultFiles(const std::string& dir, const Manif
       const ExactSums& sums = results.sums[e];
       for (size_t t = 0; t < sums.frames.size(); ++t) {
         stats += std::to_string(t) + "," +
-                 std::to_string(static_cast<long long>(t) * 16 * core::kImuPeriodNs) + "," +
+                 std::to_string(static_cast<long long>(t) * core::kFramePeriodNs) + "," +
                  FrameSumsText(sums.frames[t]) + "\n";
       }
       core::WriteFileAtomic(dir + "/stats/" + setting.name + "." + manifest.estimators[e] + ".csv",
@@ -273,9 +259,9 @@ std::vector<EstimatorTiming> AppendTimingMedians(const std::string& dir, const M
           std::find(manifest.estimators.begin(), manifest.estimators.end(), r.estimator) -
           manifest.estimators.begin());
       if (e == n) continue;
-      trial_s[e].push_back(r.wall_time_s);
-      frames[e].push_back(static_cast<double>(r.frames));
-      if (r.frames > 0) frame_ms[e].push_back(1e3 * r.wall_time_s / r.frames);
+      trial_s[e].push_back(r.metrics.wall_time_s);
+      frames[e].push_back(static_cast<double>(r.metrics.frames));
+      if (r.metrics.frames > 0) frame_ms[e].push_back(r.metrics.WallTimePerFrameMs());
     }
   }
   std::vector<EstimatorTiming> timings(n);

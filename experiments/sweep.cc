@@ -26,7 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using core::InvalidInput;
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Num(double v) {
   std::string s;
@@ -38,14 +37,6 @@ std::string Join(const std::vector<std::string>& v, const char* separator) {
   std::string out;
   for (const std::string& s : v) out += (out.empty() ? "" : separator) + s;
   return out;
-}
-
-/// A reason fit for one CSV field: no separators or line breaks.
-std::string CsvSafe(std::string text) {
-  for (char& c : text) {
-    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = ';';
-  }
-  return text;
 }
 
 /// "1 h 02 min", "3 min 05 s", "42 s".
@@ -76,19 +67,8 @@ struct UnitResult {
   int position = 0, trial = 0;
   std::vector<TrialRow> rows;
   std::vector<ExactSums> sums;
+  int failed = 0;  ///< estimator trials that threw (Divergence::kException)
 };
-
-TrialRow FailedRow(const std::string& estimator, int trial, const std::string& why) {
-  TrialRow r;
-  r.estimator = estimator;
-  r.trial = trial;
-  r.ate_se3_rmse = r.ate_posyaw_rmse = r.ate_none_rmse = r.rpe_trans_rmse = r.rpe_rot_rmse_deg =
-      r.scale_factor = r.nees_pose_mean = r.nees_state_mean = r.nees_pose_in_band =
-          r.final_position_error_m = r.features_in_state_mean = kNaN;
-  r.diverged = true;
-  r.diverged_reason = CsvSafe("exception: " + why);
-  return r;
-}
 
 /// Simulates one trial once and runs every estimator on it. Never throws: a failure is a row.
 UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, const Plan& plan,
@@ -113,9 +93,13 @@ UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, 
     data_error = std::string("simulation: ") + e.what();
   }
   for (const std::string& name : plan.estimators) {
-    if (!data_error.empty()) {
-      out.rows.push_back(FailedRow(name, trial, data_error));
+    auto fail = [&](const std::string& why) {
+      out.rows.push_back({name, trial, TrialMetrics::Failed(why)});
       out.sums.emplace_back();
+      ++out.failed;
+    };
+    if (!data_error.empty()) {
+      fail(data_error);
       continue;
     }
     try {
@@ -123,26 +107,6 @@ UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, 
           world.options, trial_options, setting.assumed_sigma_px * options.assumed_sigma_scale);
       const TrialRecord record =
           RunTrial(world, data, name, sensors, options.estimator, options.run);
-      const TrialMetrics m = ComputeMetrics(record);
-      TrialRow r;
-      r.estimator = name;
-      r.trial = trial;
-      r.ate_se3_rmse = m.ate_se3_rmse;
-      r.ate_posyaw_rmse = m.ate_posyaw_rmse;
-      r.ate_none_rmse = m.ate_none_rmse;
-      r.rpe_trans_rmse = m.rpe_trans_rmse;
-      r.rpe_rot_rmse_deg = m.rpe_rot_rmse_deg;
-      r.scale_factor = m.scale_factor;
-      r.nees_pose_mean = m.nees_pose_mean;
-      r.nees_state_mean = m.nees_state_mean;
-      r.nees_pose_in_band = m.nees_pose_in_band;
-      r.final_position_error_m = m.final_position_error_m;
-      r.frames = m.frames;
-      r.features_in_state_mean = m.features_in_state_mean;
-      r.gating_rejections = m.gating_rejections;
-      r.diverged = m.diverged;
-      r.diverged_reason = CsvSafe(m.diverged_reason);
-      r.wall_time_s = m.wall_time_s;
       std::vector<evaluation::Vec9> errors;
       std::vector<evaluation::Nees> nees;
       errors.reserve(record.estimates.size());
@@ -151,11 +115,10 @@ UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, 
         errors.push_back(evaluation::StateError(record.truth[i], record.estimates[i].x));
         nees.push_back(evaluation::ComputeNees(record.truth[i], record.estimates[i]));
       }
-      out.rows.push_back(r);
+      out.rows.push_back({name, trial, ComputeMetrics(record)});
       out.sums.push_back(ExactSums::OfTrial(errors, nees));
     } catch (const std::exception& e) {
-      out.rows.push_back(FailedRow(name, trial, e.what()));
-      out.sums.emplace_back();
+      fail(e.what());
     }
   }
   return out;
@@ -479,9 +442,9 @@ SweepResult RunSweep(const std::string& out_dir, const SweepOptions& options) {
       for (size_t e = 0; e < unit.rows.size(); ++e) {
         a.results.rows.push_back(unit.rows[e]);
         a.results.sums[e].Add(unit.sums[e]);
-        result.diverged += unit.rows[e].diverged;
-        result.failed += unit.rows[e].diverged_reason.rfind("exception:", 0) == 0;
+        result.diverged += unit.rows[e].metrics.diverged;
       }
+      result.failed += unit.failed;
       a.results.trials_done.insert(n);
       a.dirty = true;
       if (--a.pending == 0) settings_done.push_back(p);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/time.h"
@@ -47,23 +46,26 @@ estimators::SensorModel SensorsFor(const simulation::WorldOptions& world,
 
 namespace {
 
-/// "" when the estimate is healthy, else why it diverged.
-std::string Divergence(const core::NavEstimate& e, const core::NavState& truth, double max_error) {
+/// Divergence::kNone when the estimate is healthy, else why it diverged (and the detail
+/// DivergenceText takes).
+Divergence CheckDivergence(const core::NavEstimate& e, const core::NavState& truth,
+                           double max_error, std::string* detail) {
   const core::NavState& x = e.x;
   if (!(x.R_sb.allFinite() && x.T_sb.allFinite() && x.V_sb.allFinite() && x.b_g.allFinite() &&
         x.b_a.allFinite())) {
-    return "non-finite state";
+    return Divergence::kNonFiniteState;
   }
-  if (!e.P.allFinite()) return "non-finite covariance";
+  if (!e.P.allFinite()) return Divergence::kNonFiniteCovariance;
   Eigen::LLT<core::NavCovariance> llt(0.5 * (e.P + e.P.transpose()));
-  if (llt.info() != Eigen::Success) return "covariance not positive definite";
+  if (llt.info() != Eigen::Success) return Divergence::kCovarianceNotPositiveDefinite;
   const double error = (x.T_sb - truth.T_sb).norm();
   if (error > max_error) {
     std::ostringstream out;
-    out << "position error " << error << " m > " << max_error << " m";
-    return out.str();
+    out << error << " m > " << max_error << " m";
+    *detail = out.str();
+    return Divergence::kPositionError;
   }
-  return "";
+  return Divergence::kNone;
 }
 
 }  // namespace
@@ -88,8 +90,10 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
       const core::NavState& x = truth[f.t_ns / core::kImuPeriodNs];
       record.estimates.push_back(e);
       record.truth.push_back(x);
-      record.diverged_reason = Divergence(e, x, run.divergence_position_m);
-      record.diverged = !record.diverged_reason.empty();
+      std::string detail;
+      record.divergence = CheckDivergence(e, x, run.divergence_position_m, &detail);
+      record.diverged = record.divergence != Divergence::kNone;
+      record.diverged_reason = DivergenceText(record.divergence, detail);
       ++frame;
     }
   };
@@ -113,7 +117,6 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
   m.gating_rejections = record.stats.gating_rejections;
   m.wall_time_s = record.wall_time_s;
   m.frames = static_cast<long long>(record.estimates.size());
-  m.wall_time_per_frame_ms = m.frames ? 1e3 * record.wall_time_s / m.frames : nan;
   std::vector<core::StampedPose> reference, estimate;
   for (size_t i = 0; i < record.estimates.size(); ++i) {
     const double t = core::ToSeconds(record.truth[i].t_ns);
@@ -124,7 +127,8 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
       m.scale_factor = m.nees_pose_mean = m.nees_state_mean = m.nees_pose_in_band = nan;
   if (record.estimates.size() < 3) return m;
   m.final_position_error_m = (record.estimates.back().x.T_sb - record.truth.back().T_sb).norm();
-  const bool finite = !record.diverged || record.diverged_reason.rfind("position", 0) == 0;
+  const bool finite =
+      record.divergence == Divergence::kNone || record.divergence == Divergence::kPositionError;
   if (finite) {
     evaluation::EvaluationOptions options;
     options.alignment.mode = evaluation::AlignmentMode::kSe3;
@@ -158,44 +162,6 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
     m.nees_pose_in_band = static_cast<double>(inside) / n;
   }
   return m;
-}
-
-std::string TrialMetrics::ToJson() const {
-  nlohmann::ordered_json j;
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  j["ate_se3_rmse"] = number(ate_se3_rmse);
-  j["ate_posyaw_rmse"] = number(ate_posyaw_rmse);
-  j["ate_none_rmse"] = number(ate_none_rmse);
-  j["rpe_trans_rmse"] = number(rpe_trans_rmse);
-  j["rpe_rot_rmse_deg"] = number(rpe_rot_rmse_deg);
-  j["scale_factor"] = number(scale_factor);
-  j["nees_pose_mean"] = number(nees_pose_mean);
-  j["nees_state_mean"] = number(nees_state_mean);
-  j["nees_pose_in_band"] = number(nees_pose_in_band);
-  j["final_position_error_m"] = number(final_position_error_m);
-  j["diverged"] = diverged;
-  j["diverged_reason"] = diverged_reason;
-  j["features_in_state_mean"] = number(features_in_state_mean);
-  j["gating_rejections"] = gating_rejections;
-  j["frames"] = frames;
-  j["wall_time_s"] = number(wall_time_s);
-  j["wall_time_per_frame_ms"] = number(wall_time_per_frame_ms);
-  return j.dump(2) + "\n";
-}
-
-std::string TrialMetrics::BriefReport() const {
-  std::ostringstream out;
-  out.precision(4);
-  out << "ATE (se3) " << ate_se3_rmse << " m, ATE (posyaw) " << ate_posyaw_rmse << " m, RPE (1 s) "
-      << rpe_trans_rmse << " m / " << rpe_rot_rmse_deg << " deg\n"
-      << "scale factor " << scale_factor << ", mean NEES pose " << nees_pose_mean << " (6), state "
-      << nees_state_mean << " (9), " << 100.0 * nees_pose_in_band
-      << " % of frames in the 95 % band\n"
-      << "final position error " << final_position_error_m << " m, " << features_in_state_mean
-      << " features in state on average, " << gating_rejections << " gated out\n"
-      << frames << " frames in " << wall_time_s << " s (" << wall_time_per_frame_ms
-      << " ms per frame)" << (diverged ? ", DIVERGED: " + diverged_reason : std::string()) << "\n";
-  return out.str();
 }
 
 }  // namespace viomc::experiments

@@ -8,6 +8,7 @@
 #include "core/types.h"
 #include "estimators/estimator.h"
 #include "estimators/estimator_options.h"
+#include "experiments/trial_metrics.h"
 #include "simulation/scenario.h"
 
 namespace viomc::experiments {
@@ -33,8 +34,9 @@ struct TrialRecord {
   std::vector<core::NavEstimate> estimates;  ///< one per processed frame
   std::vector<core::NavState> truth;         ///< the ground truth at the same frames
   estimators::EstimatorStats stats;
-  bool diverged = false;
-  std::string diverged_reason;  ///< "" unless diverged
+  Divergence divergence = Divergence::kNone;
+  bool diverged = false;        ///< divergence != Divergence::kNone
+  std::string diverged_reason;  ///< DivergenceText of the divergence; "" unless diverged
   double wall_time_s = 0.0;     ///< the estimator's whole run
 };
 
@@ -48,28 +50,6 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
 /// The sensor model the estimators are told for this world and trial options.
 estimators::SensorModel SensorsFor(const simulation::WorldOptions& world,
                                    const simulation::TrialOptions& trial, double assumed_sigma_px);
-
-/// The per-trial metrics of SPEC.md section 6 and issue 4 (metrics.json).
-struct TrialMetrics {
-  double ate_se3_rmse = 0, ate_posyaw_rmse = 0, ate_none_rmse = 0;  ///< m
-  double rpe_trans_rmse = 0;                                        ///< m, 1 s all pairs
-  double rpe_rot_rmse_deg = 0;                                      ///< deg
-  double scale_factor = 0;                                          ///< rho
-  double nees_pose_mean = 0, nees_state_mean = 0;                   ///< mean over frames
-  double nees_pose_in_band = 0;  ///< fraction of frames inside the chi-square(6) 95% band
-  double final_position_error_m = 0;
-  bool diverged = false;
-  std::string diverged_reason;
-  double features_in_state_mean = 0;
-  long long gating_rejections = 0;
-  double wall_time_s = 0, wall_time_per_frame_ms = 0;
-  long long frames = 0;
-
-  /// metrics.json text.
-  std::string ToJson() const;
-  /// A few lines for a terminal.
-  std::string BriefReport() const;
-};
 
 /// Computes the metrics of a trial record (NaN where a diverged record has too few frames).
 TrialMetrics ComputeMetrics(const TrialRecord& record);

@@ -37,6 +37,7 @@
 #include "core/errors.h"
 #include "core/random.h"
 #include "core/text_io.h"
+#include "core/time.h"
 #include "estimators/estimator.h"
 #include "evaluation/chi_square.h"
 #include "experiments/cli/command_line.h"
@@ -55,9 +56,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-/// Camera frames are 25 Hz (SPEC.md section 2): frame f is at f * 40 ms.
-constexpr double kFramePeriodS = 0.04;
 
 /// What `viomc report` needs.
 struct ReportOptions {
@@ -192,18 +190,26 @@ json FrameSeriesJson(const ExactSums& sums) {
   return out;
 }
 
+/// One trial: its number, divergence, wall time and one key per metric (trials.csv's names).
 json TrialJson(const TrialRow& r) {
-  return {{"trial", r.trial},
-          {"ate", r.ate_se3_rmse},
-          {"ate_posyaw", r.ate_posyaw_rmse},
-          {"rpe", r.rpe_trans_rmse},
-          {"rpe_rot_deg", r.rpe_rot_rmse_deg},
-          {"scale", r.scale_factor},
-          {"nees_pose_mean", r.nees_pose_mean},
-          {"frames", r.frames},
-          {"diverged", r.diverged},
-          {"reason", r.diverged_reason},
-          {"wall_time_s", r.wall_time_s}};
+  json j = {{"trial", r.trial},
+            {"diverged", r.metrics.diverged},
+            {"diverged_reason", r.metrics.diverged_reason},
+            {"wall_time_s", r.metrics.wall_time_s}};
+  for (const MetricColumn& c : TrialMetricColumns()) {
+    j[c.name] = c.IsInteger() ? json(r.metrics.*c.integer) : json(r.metrics.*c.real);
+  }
+  return j;
+}
+
+/// The per-trial metrics, in trials.csv column order, for the script to label and plot them.
+json MetricsJson() {
+  json list = json::array();
+  for (const MetricColumn& c : TrialMetricColumns()) {
+    list.push_back(
+        {{"name", c.name}, {"unit", c.unit}, {"brief", c.brief}, {"integer", c.IsInteger()}});
+  }
+  return list;
 }
 
 /// Everything the script plots, read from the sweep folder.
@@ -221,7 +227,8 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
                    {"num_shards", manifest.num_shards},
                    {"configuration", manifest.configuration}};
   data["known_estimators"] = estimators::EstimatorNames();
-  data["frame_period_s"] = kFramePeriodS;
+  data["frame_period_s"] = static_cast<double>(core::kFramePeriodNs) / core::kNsPerSecond;
+  data["metrics"] = MetricsJson();
   json settings = json::array();
   for (const SweepSetting& setting : manifest.settings) {
     const SettingResults results = LoadSettingResults(dir, setting.index, manifest.estimators);

@@ -9,6 +9,8 @@ target_compile_definitions(viomc_eval_command_test PRIVATE VIOMC_BINARY="$<TARGE
 add_dependencies(viomc_eval_command_test viomc)
 # Sweeps: presets, exact sums, checkpoints, manifests, the runner (threads, shards, resume) in-process.
 viomc_add_test(viomc_sweep_presets_test SOURCES sweep_presets_test.cc LIBS viomc_experiments)
+viomc_add_test(viomc_trial_metrics_test SOURCES trial_metrics_test.cc
+               LIBS viomc_experiments nlohmann_json::nlohmann_json)
 viomc_add_test(viomc_exact_sums_test SOURCES exact_sums_test.cc LIBS viomc_experiments)
 viomc_add_test(viomc_checkpoint_test SOURCES checkpoint_test.cc LIBS viomc_experiments)
 viomc_add_test(viomc_manifest_test SOURCES manifest_test.cc LIBS viomc_experiments)

@@ -19,17 +19,17 @@ SettingResults Example() {
   TrialRow row;
   row.estimator = "swf";
   row.trial = 3;
-  row.ate_se3_rmse = 0.1;
-  row.nees_pose_mean = std::numeric_limits<double>::quiet_NaN();
-  row.frames = 40;
-  row.diverged = true;
-  row.diverged_reason = "position error 120 m > 100 m";
-  row.wall_time_s = 1.25;
+  row.metrics.ate_se3_rmse = 0.1;
+  row.metrics.nees_pose_mean = std::numeric_limits<double>::quiet_NaN();
+  row.metrics.frames = 40;
+  row.metrics.diverged = true;
+  row.metrics.diverged_reason = "position error 120 m > 100 m";
+  row.metrics.wall_time_s = 1.25;
   r.rows.push_back(row);
   row.estimator = "ekf";
   row.trial = 0;
-  row.diverged = false;
-  row.diverged_reason = "";
+  row.metrics.diverged = false;
+  row.metrics.diverged_reason = "";
   r.rows.push_back(row);
   std::vector<evaluation::Vec9> errors(4);
   for (int t = 0; t < 4; ++t) errors[t] = evaluation::Vec9::LinSpaced(-0.3 * t, 1e-3 + t);
@@ -46,9 +46,9 @@ TEST(Checkpoint, RoundTripsExactly) {
   EXPECT_EQ(back.trials_done, r.trials_done);
   ASSERT_EQ(back.rows.size(), 2u);
   EXPECT_EQ(back.rows[0].estimator, "ekf");  // canonical order: estimator, then trial
-  EXPECT_EQ(back.rows[1].diverged_reason, "position error 120 m > 100 m");
-  EXPECT_TRUE(std::isnan(back.rows[1].nees_pose_mean));
-  EXPECT_EQ(back.rows[1].wall_time_s, 1.25);
+  EXPECT_EQ(back.rows[1].metrics.diverged_reason, "position error 120 m > 100 m");
+  EXPECT_TRUE(std::isnan(back.rows[1].metrics.nees_pose_mean));
+  EXPECT_EQ(back.rows[1].metrics.wall_time_s, 1.25);
   EXPECT_TRUE(back.sums[0] == r.sums[0]);
   EXPECT_EQ(SerializeSettingResults(back), text);
   // Long lines (beyond any small-string buffer) parse as well.
