@@ -1,5 +1,6 @@
 #include "experiments/manifest.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
@@ -29,6 +30,7 @@ std::string Manifest::ToJson() const {
     nlohmann::ordered_json o;
     o["index"] = s.index;
     o["name"] = s.name;
+    o["experiment"] = s.experiment;
     o["sigma_px"] = s.sigma_px;
     o["drift_px"] = s.drift_px;
     o["attribution"] = s.attribution;
@@ -62,6 +64,14 @@ Manifest Manifest::FromJson(const std::string& text, const std::string& where) {
       SweepSetting s;
       s.index = o.at("index").get<int>();
       s.name = o.at("name").get<std::string>();
+      s.experiment = o.at("experiment").get<std::string>();
+      const std::vector<std::string> experiments = ExperimentNames();
+      if (std::find(experiments.begin(), experiments.end(), s.experiment) == experiments.end()) {
+        std::string valid;
+        for (const std::string& e : experiments) valid += (valid.empty() ? "" : ", ") + e;
+        throw InvalidInput(where + ": setting " + s.name + ": unknown experiment '" + s.experiment +
+                           "' (valid: " + valid + ")");
+      }
       s.sigma_px = o.at("sigma_px").get<double>();
       s.drift_px = o.at("drift_px").get<double>();
       s.attribution = o.at("attribution").get<double>();

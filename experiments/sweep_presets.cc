@@ -12,11 +12,12 @@ std::string Number(double v) {
   return s;
 }
 
-SweepSetting Setting(int index, std::string name, double sigma, double drift, double eta,
-                     double assumed) {
+SweepSetting Setting(int index, std::string name, std::string experiment, double sigma,
+                     double drift, double eta, double assumed) {
   SweepSetting s;
   s.index = index;
   s.name = std::move(name);
+  s.experiment = std::move(experiment);
   s.sigma_px = sigma;
   s.drift_px = drift;
   s.attribution = eta;
@@ -29,24 +30,24 @@ std::vector<SweepSetting> PaperSettings() {
   std::vector<SweepSetting> all;
   for (int i = 0; i < 10; ++i) {  // noise: sigma_p = 0.25 .. 2.5, assumed = sigma_p
     const double p = 0.25 * (i + 1);
-    all.push_back(Setting(i, "noise-p" + Number(p), p, 0, 0, p));
+    all.push_back(Setting(i, "noise-p" + Number(p), "noise", p, 0, 0, p));
   }
   for (int i = 0; i < 10; ++i) {  // noise-inflated: assumed = sigma_p + 0.25
     const double p = 0.25 * (i + 1);
-    all.push_back(Setting(10 + i, "inflated-p" + Number(p), p, 0, 0, p + 0.25));
+    all.push_back(Setting(10 + i, "inflated-p" + Number(p), "noise-inflated", p, 0, 0, p + 0.25));
   }
   const double drifts[6] = {0.001, 0.005, 0.01, 0.05, 0.1, 0.5};
   const double assumed[2] = {0.5, 1.0};
   for (int i = 0; i < 6; ++i) {  // drift x assumed, no white noise
     for (int j = 0; j < 2; ++j) {
       all.push_back(Setting(20 + 2 * i + j,
-                            "drift-b" + Number(drifts[i]) + "-a" + Number(assumed[j]), 0, drifts[i],
-                            0, assumed[j]));
+                            "drift-b" + Number(drifts[i]) + "-a" + Number(assumed[j]), "drift", 0,
+                            drifts[i], 0, assumed[j]));
     }
   }
   const double etas_percent[9] = {0, 1, 2.5, 5, 7.5, 10, 20, 30, 40};
   for (int i = 0; i < 9; ++i) {  // attribution, no white noise, assumed 0.5
-    all.push_back(Setting(32 + i, "attribution-e" + Number(etas_percent[i]), 0, 0,
+    all.push_back(Setting(32 + i, "attribution-e" + Number(etas_percent[i]), "attribution", 0, 0,
                           etas_percent[i] / 100.0, 0.5));
   }
   return all;
@@ -59,6 +60,10 @@ std::vector<SweepSetting> Pick(const std::vector<SweepSetting>& all, std::vector
 }
 
 }  // namespace
+
+std::vector<std::string> ExperimentNames() {
+  return {"noise", "noise-inflated", "drift", "attribution"};
+}
 
 std::vector<std::string> PresetNames() {
   return {"paper", "quick", "noise", "noise-inflated", "drift", "attribution", "tiny"};
@@ -92,9 +97,9 @@ SweepPreset MakePreset(const std::string& name) {
     p.default_duration_s = 15.0;
     p.description = "the README demo: 8 settings of all four experiments, 6 trials of 15 s";
   } else if (name == "tiny") {
-    p.settings = {Setting(100, "tiny-noise-p1", 1.0, 0, 0, 1.0),
-                  Setting(101, "tiny-drift-b0.05-a0.5", 0, 0.05, 0, 0.5),
-                  Setting(102, "tiny-attribution-e10", 0, 0, 0.10, 0.5)};
+    p.settings = {Setting(100, "tiny-noise-p1", "noise", 1.0, 0, 0, 1.0),
+                  Setting(101, "tiny-drift-b0.05-a0.5", "drift", 0, 0.05, 0, 0.5),
+                  Setting(102, "tiny-attribution-e10", "attribution", 0, 0, 0.10, 0.5)};
     p.default_trials = 3;
     p.default_duration_s = 4.0;
     p.description = "for tests: 3 settings, 3 trials of 4 s";

@@ -14,11 +14,12 @@ namespace viomc::experiments {
 
 /// One point of a sweep: how the tracks are corrupted and what the estimator is told.
 struct SweepSetting {
-  int index = 0;                  ///< stable, unique across presets; TrialKey.setting
-  std::string name;               ///< stable, file-name safe, e.g. "noise-p0.5"
-  double sigma_px = 0.0;          ///< white pixel noise std sigma_p, px
-  double drift_px = 0.0;          ///< drift step std sigma_b, px/frame
-  double attribution = 0.0;       ///< fraction eta of misattributed features per frame, 0..1
+  int index = 0;             ///< stable, unique across presets; TrialKey.setting
+  std::string name;          ///< stable, file-name safe, e.g. "noise-p0.5"
+  std::string experiment;    ///< the paper's experiment it belongs to: one of ExperimentNames()
+  double sigma_px = 0.0;     ///< white pixel noise std sigma_p, px
+  double drift_px = 0.0;     ///< drift step std sigma_b, px/frame
+  double attribution = 0.0;  ///< fraction eta of misattributed features per frame, 0..1
   double assumed_sigma_px = 1.0;  ///< the estimator's assumed pixel noise, px
 };
 
@@ -30,6 +31,10 @@ struct SweepPreset {
   double default_duration_s = 0;  ///< trajectory length when --duration is not given; 0: world's
   std::string description;        ///< one line for --help and the manifest
 };
+
+/// The paper's four experiments, the values of SweepSetting::experiment: "noise",
+/// "noise-inflated", "drift", "attribution".
+std::vector<std::string> ExperimentNames();
 
 /// The preset names, in the order --help lists them.
 std::vector<std::string> PresetNames();

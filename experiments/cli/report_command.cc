@@ -234,6 +234,7 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
     const SettingResults results = LoadSettingResults(dir, setting.index, manifest.estimators);
     json s = {{"index", setting.index},
               {"name", setting.name},
+              {"experiment", setting.experiment},
               {"sigma_px", setting.sigma_px},
               {"drift_px", setting.drift_px},
               {"attribution", setting.attribution},

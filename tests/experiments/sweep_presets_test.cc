@@ -50,6 +50,19 @@ TEST(SweepPresets, SettingValuesFollowTheSpec) {
   }
 }
 
+TEST(SweepPresets, EachSettingNamesItsExperiment) {
+  // The four experiments of the paper, each one preset of the same name.
+  for (const std::string& experiment : ExperimentNames()) {
+    for (const SweepSetting& s : MakePreset(experiment).settings) {
+      EXPECT_EQ(s.experiment, experiment) << s.name;
+    }
+  }
+  const std::vector<std::string> tiny = {"noise", "drift", "attribution"};
+  const auto settings = MakePreset("tiny").settings;
+  ASSERT_EQ(settings.size(), tiny.size());
+  for (size_t i = 0; i < tiny.size(); ++i) EXPECT_EQ(settings[i].experiment, tiny[i]);
+}
+
 TEST(SweepPresets, IndicesAndNamesAreStableAndUnique) {
   const SweepPreset paper = MakePreset("paper");
   std::set<int> indices;
@@ -60,6 +73,7 @@ TEST(SweepPresets, IndicesAndNamesAreStableAndUnique) {
       if (s.index < 41) {
         EXPECT_EQ(paper.settings[s.index].name, s.name) << preset;
         EXPECT_EQ(paper.settings[s.index].sigma_px, s.sigma_px) << preset;
+        EXPECT_EQ(paper.settings[s.index].experiment, s.experiment) << preset;
       }
       EXPECT_EQ(s.name.find_first_of("/, "), std::string::npos) << s.name;
       indices.insert(s.index);
