@@ -64,6 +64,10 @@ Manifest Manifest::FromJson(const std::string& text, const std::string& where) {
       SweepSetting s;
       s.index = o.at("index").get<int>();
       s.name = o.at("name").get<std::string>();
+      if (!o.contains("experiment")) {
+        throw InvalidInput(where + ": setting " + s.name +
+                           " names no experiment (an older viomc wrote it; run the sweep again)");
+      }
       s.experiment = o.at("experiment").get<std::string>();
       const std::vector<std::string> experiments = ExperimentNames();
       if (std::find(experiments.begin(), experiments.end(), s.experiment) == experiments.end()) {
