@@ -3,7 +3,9 @@ add_library(viomc_experiments
   trial_metrics.cc
   trial_runner.cc
   sweep_presets.cc
+  sweep_folder.cc
   sweep.cc
+  merge.cc
   exact_sums.cc
   checkpoint.cc
   manifest.cc

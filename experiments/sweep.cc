@@ -7,7 +7,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -18,12 +17,12 @@
 #include "core/text_io.h"
 #include "estimators/estimator.h"
 #include "evaluation/consistency.h"
+#include "experiments/sweep_folder.h"
 #include "experiments/sweep_presets.h"
 
 namespace viomc::experiments {
 namespace {
 
-namespace fs = std::filesystem;
 using core::InvalidInput;
 using Clock = std::chrono::steady_clock;
 
@@ -124,67 +123,6 @@ UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, 
   return out;
 }
 
-/// A setting some of whose units are still to run.
-struct ActiveSetting {
-  SettingResults results;
-  int pending = 0;      ///< units of this run not yet folded in
-  bool loaded = false;  ///< its checkpoint has been read
-  bool dirty = false;   ///< changed since the last checkpoint
-};
-
-/// Units of this shard in canonical order, as (position, trial).
-std::vector<std::pair<int, int>> ShardUnits(int settings, int trials, int shard, int num_shards) {
-  std::vector<std::pair<int, int>> units;
-  for (int p = 0; p < settings; ++p) {
-    for (int n = 0; n < trials; ++n) {
-      const long long u = static_cast<long long>(p) * trials + n;
-      if (u % num_shards == shard) units.emplace_back(p, n);
-    }
-  }
-  return units;
-}
-
-void RemoveStaleTemporaries(const std::string& dir) {
-  std::error_code ec;
-  for (const std::string& folder : {dir, dir + "/state", dir + "/stats"}) {
-    if (!fs::is_directory(folder, ec)) continue;
-    for (const auto& entry : fs::directory_iterator(folder, ec)) {
-      if (entry.path().filename().string().find(".tmp-") != std::string::npos) {
-        fs::remove(entry.path(), ec);
-      }
-    }
-  }
-}
-
-bool EmptyOrMissing(const std::string& dir) {
-  std::error_code ec;
-  return !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
-}
-
-/// Creates `dir` holding only manifest.json, atomically (a staging sibling renamed into place).
-void CreateSweepFolder(const std::string& dir, const std::string& manifest_json,
-                       const std::string& option) {
-  std::error_code ec;
-  const fs::path target = fs::absolute(fs::path(dir), ec).lexically_normal();
-  fs::create_directories(target.parent_path(), ec);
-  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".partial-" +
-                                                   std::to_string(static_cast<long>(getpid())));
-  fs::remove_all(staging, ec);
-  fs::create_directory(staging, ec);
-  if (ec || access(staging.c_str(), W_OK) != 0) {
-    throw InvalidInput("--" + option + ": cannot create '" + staging.string() + "'");
-  }
-  try {
-    fs::create_directory(staging / "state");
-    core::WriteFileAtomic(ManifestPath(staging.string()), manifest_json);
-    if (fs::exists(target, ec)) fs::remove(target, ec);  // empty, checked by the caller
-    fs::rename(staging, target);
-  } catch (const std::exception& e) {
-    fs::remove_all(staging, ec);
-    throw core::IoError("cannot create '" + target.string() + "': " + e.what());
-  }
-}
-
 /// Progress on stderr: a redrawn bar on a terminal, or a line per finished setting.
 class Progress {
  public:
@@ -238,6 +176,195 @@ class Progress {
   Clock::time_point start_;
   bool drawn_ = false;
 };
+
+/// A setting some of whose units are still to run.
+struct ActiveSetting {
+  SettingResults results;
+  int pending = 0;      ///< units of this run not yet folded in
+  bool loaded = false;  ///< its checkpoint has been read
+  bool dirty = false;   ///< changed since the last checkpoint
+};
+
+/// The units of `units` whose trial is not in its setting's checkpoint yet, in the same order.
+std::vector<std::pair<int, int>> PendingUnits(const std::string& dir, const Plan& plan,
+                                              const std::vector<std::pair<int, int>>& units) {
+  const int num_settings = static_cast<int>(plan.preset.settings.size());
+  std::vector<std::set<int>> done(num_settings);
+  for (int p = 0; p < num_settings; ++p) {
+    done[p] = LoadSettingResults(dir, plan.preset.settings[p].index, plan.estimators).trials_done;
+  }
+  std::vector<std::pair<int, int>> pending;
+  for (const auto& [p, n] : units) {
+    if (!done[p].count(n)) pending.emplace_back(p, n);
+  }
+  return pending;
+}
+
+/// The worker pool: `jobs` std::thread workers take the pending units in order, run them and fold
+/// their results into their setting; the main thread waits on it, checkpoints and reports. All
+/// shared state is under one mutex; nothing a worker computes depends on which worker ran it.
+class UnitPool {
+ public:
+  UnitPool(const simulation::World& world, const SweepOptions& options, const Plan& plan,
+           const std::string& dir, std::vector<std::pair<int, int>> pending)
+      : world_(world), options_(options), plan_(plan), dir_(dir), pending_(std::move(pending)) {
+    for (const auto& unit : pending_) ++active_[unit.first].pending;
+  }
+  ~UnitPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      abort_ = true;  // only when left by an exception: the workers stop after their unit
+    }
+    Join();
+  }
+
+  /// Starts min(jobs, pending units) workers.
+  void Start(int jobs) {
+    const int n = std::min<int>(jobs, std::max<size_t>(pending_.size(), 1));
+    for (int j = 0; j < n && !pending_.empty(); ++j) threads_.emplace_back([this] { Work(); });
+  }
+
+  /// What the main thread sees after a wait.
+  struct Status {
+    bool idle = false;              ///< no unit running and none will start
+    bool setting_finished = false;  ///< a setting's last unit is in, not yet checkpointed
+    int finished = 0;               ///< units finished by this run
+  };
+  /// Waits for a change, at most 200 ms.
+  Status Wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, std::chrono::milliseconds(200));
+    Status s;
+    s.idle = running_ == 0 && (next_ >= pending_.size() || StopRequested() || worker_error_);
+    s.setting_finished = !settings_done_.empty();
+    s.finished = finished_;
+    return s;
+  }
+
+  /// Checkpointing: writes every setting changed since the last call (outside the lock), and
+  /// returns the names of the settings whose last unit came in since then (their memory is
+  /// released).
+  std::vector<std::string> Checkpoint() {
+    std::vector<std::pair<int, std::string>> writes;
+    std::vector<std::string> finished_names;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto& [p, a] : active_) {
+        if (!a.dirty) continue;
+        writes.emplace_back(plan_.preset.settings[p].index, SerializeSettingResults(a.results));
+        a.dirty = false;
+      }
+      for (int p : settings_done_) {
+        finished_names.push_back(plan_.preset.settings[p].name);
+        active_.erase(p);
+      }
+      settings_done_.clear();
+    }
+    for (const auto& [index, text] : writes) {
+      core::WriteFileAtomic(SettingStatePath(dir_, index), text);
+    }
+    return finished_names;
+  }
+
+  /// Joins the workers.
+  void Join() {
+    for (std::thread& t : threads_) {
+      if (t.joinable()) t.join();
+    }
+  }
+  /// Rethrows what a worker could not record as a row (reading a checkpoint), if anything.
+  void RethrowWorkerError() const {
+    if (worker_error_) std::rethrow_exception(worker_error_);
+  }
+
+  int finished() const { return finished_; }
+  int diverged() const { return diverged_; }
+  int failed() const { return failed_; }
+
+ private:
+  /// With the mutex held.
+  bool StopRequested() const {
+    return abort_ || (options_.stop && options_.stop->load()) ||
+           (options_.stop_after_units >= 0 && static_cast<int>(next_) >= options_.stop_after_units);
+  }
+
+  /// Loads the checkpoint of the setting at position p once (with the mutex held).
+  void Activate(int p) {
+    ActiveSetting& a = active_[p];
+    if (a.loaded) return;
+    a.results = LoadSettingResults(dir_, plan_.preset.settings[p].index, plan_.estimators);
+    a.results.sums.resize(plan_.estimators.size());
+    a.loaded = true;
+  }
+
+  void Work() {
+    while (true) {
+      int p = 0, n = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (worker_error_ || next_ >= pending_.size() || StopRequested()) return;
+        std::tie(p, n) = pending_[next_++];
+        try {
+          Activate(p);
+        } catch (...) {
+          worker_error_ = std::current_exception();
+          changed_.notify_all();
+          return;
+        }
+        ++running_;
+      }
+      UnitResult unit = RunUnit(world_, options_, plan_, p, n);
+      std::lock_guard<std::mutex> lock(mutex_);
+      ActiveSetting& a = active_[p];
+      for (size_t e = 0; e < unit.rows.size(); ++e) {
+        a.results.rows.push_back(unit.rows[e]);
+        a.results.sums[e].Add(unit.sums[e]);
+        diverged_ += unit.rows[e].metrics.diverged;
+      }
+      failed_ += unit.failed;
+      a.results.trials_done.insert(n);
+      a.dirty = true;
+      if (--a.pending == 0) settings_done_.push_back(p);
+      ++finished_;
+      --running_;
+      changed_.notify_all();
+    }
+  }
+
+  const simulation::World& world_;
+  const SweepOptions& options_;
+  const Plan& plan_;
+  const std::string dir_;
+  const std::vector<std::pair<int, int>> pending_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<int, ActiveSetting> active_;  // by position
+  size_t next_ = 0;                      // the next pending unit to start
+  int finished_ = 0, running_ = 0, diverged_ = 0, failed_ = 0;
+  std::vector<int> settings_done_;  // positions whose last unit is in
+  bool abort_ = false;
+  std::exception_ptr worker_error_;
+  std::vector<std::thread> threads_;
+};
+
+/// The main thread's part: checkpoints every checkpoint_interval_s, whenever a setting finishes
+/// and once idle, and shows the progress, until the pool is idle.
+void SuperviseUntilIdle(UnitPool* pool, Progress* progress, double checkpoint_interval_s) {
+  auto last_checkpoint = Clock::now();
+  while (true) {
+    const UnitPool::Status status = pool->Wait();
+    progress->Update(status.finished);
+    const bool due =
+        Clock::now() - last_checkpoint >= std::chrono::duration<double>(checkpoint_interval_s);
+    if (due || status.setting_finished || status.idle) {
+      for (const std::string& name : pool->Checkpoint()) {
+        progress->SettingDone(name, status.finished);
+      }
+      last_checkpoint = Clock::now();
+    }
+    if (status.idle) return;
+  }
+}
 
 Plan MakePlan(const SweepOptions& options) {
   Plan plan;
@@ -339,283 +466,39 @@ SweepResult RunSweep(const std::string& out_dir, const SweepOptions& options) {
   if (out_dir.empty()) throw InvalidInput("--out: is required");
   const auto start = Clock::now();
   const Plan plan = MakePlan(options);
-  std::error_code ec;
-  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
-    throw InvalidInput("--out: '" + out_dir + "' exists and is not a folder");
-  }
-  if (EmptyOrMissing(out_dir)) {
-    CreateSweepFolder(out_dir, plan.manifest.ToJson(), "out");
-  } else if (!options.resume) {
-    if (fs::exists(ManifestPath(out_dir), ec)) {
-      throw InvalidInput("--out: '" + out_dir +
-                         "' holds another sweep (add --resume to continue it)");
-    }
-    throw InvalidInput("--out: '" + out_dir + "' exists and is not empty");
-  } else {
-    if (!fs::exists(ManifestPath(out_dir), ec)) {
-      throw InvalidInput("--resume: '" + out_dir + "' is not a sweep folder (no manifest.json)");
-    }
-    const Manifest there =
-        Manifest::FromJson(core::ReadFile(ManifestPath(out_dir)), ManifestPath(out_dir));
-    std::string diff = ConfigurationDifference(there.configuration, plan.manifest.configuration);
-    if (diff.empty() && (there.shard != options.shard || there.num_shards != options.num_shards)) {
-      diff = "--shard/--num-shards are " + std::to_string(there.shard) + "/" +
-             std::to_string(there.num_shards) + " there, " + std::to_string(options.shard) + "/" +
-             std::to_string(options.num_shards) + " here";
-    }
-    if (!diff.empty()) {
-      throw InvalidInput("--resume: '" + out_dir +
-                         "' was written with another configuration: " + diff);
-    }
-    if (there.program_version != options.program_version ||
-        there.git_commit != options.git_commit) {
-      // Not refused (a rebuilt binary of the same code is common), but results may then differ.
-      std::fprintf(stderr,
-                   "viomc sweep: warning: %s was started by viomc %s (commit %s), this is %s "
-                   "(commit %s); byte identity holds only for the same code\n",
-                   out_dir.c_str(), there.program_version.c_str(), there.git_commit.c_str(),
-                   options.program_version.c_str(), options.git_commit.c_str());
-    }
-    RemoveStaleTemporaries(out_dir);
-    fs::create_directories(out_dir + "/state", ec);
-  }
+  OpenSweepFolder(out_dir, plan.manifest, options.resume);
 
-  // Which units are still to run.
   const int num_settings = static_cast<int>(plan.preset.settings.size());
   const auto units = ShardUnits(num_settings, plan.trials, options.shard, options.num_shards);
-  std::vector<std::set<int>> done(num_settings);
-  for (int p = 0; p < num_settings; ++p) {
-    done[p] =
-        LoadSettingResults(out_dir, plan.preset.settings[p].index, plan.estimators).trials_done;
-  }
-  std::vector<std::pair<int, int>> pending;
-  std::map<int, ActiveSetting> active;  // by position
-  for (const auto& [p, n] : units) {
-    if (done[p].count(n)) continue;
-    pending.emplace_back(p, n);
-    ++active[p].pending;
-  }
-  done.clear();
+  std::vector<std::pair<int, int>> pending = PendingUnits(out_dir, plan, units);
   SweepResult result;
   result.units_total = static_cast<int>(units.size());
   result.units_before = result.units_total - static_cast<int>(pending.size());
 
   const simulation::World world =
       pending.empty() ? simulation::World() : simulation::MakeWorld(options.world);
-  std::mutex mutex;
-  std::condition_variable changed;
-  size_t next = 0;
-  int finished = 0, running = 0;
-  std::vector<int> settings_done;  // positions whose last unit is in
-  const std::string dir = out_dir;
-  auto activate = [&](int p) {  // with the mutex held
-    ActiveSetting& a = active[p];
-    if (a.loaded) return;
-    a.results = LoadSettingResults(dir, plan.preset.settings[p].index, plan.estimators);
-    a.results.sums.resize(plan.estimators.size());
-    a.loaded = true;
-  };
-  auto stop_requested = [&]() {
-    return (options.stop && options.stop->load()) ||
-           (options.stop_after_units >= 0 && static_cast<int>(next) >= options.stop_after_units);
-  };
-  std::exception_ptr worker_error;
-  auto worker = [&]() {
-    while (true) {
-      int p = 0, n = 0;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (worker_error || next >= pending.size() || stop_requested()) return;
-        std::tie(p, n) = pending[next++];
-        try {
-          activate(p);
-        } catch (...) {
-          worker_error = std::current_exception();
-          changed.notify_all();
-          return;
-        }
-        ++running;
-      }
-      UnitResult unit = RunUnit(world, options, plan, p, n);
-      std::lock_guard<std::mutex> lock(mutex);
-      ActiveSetting& a = active[p];
-      for (size_t e = 0; e < unit.rows.size(); ++e) {
-        a.results.rows.push_back(unit.rows[e]);
-        a.results.sums[e].Add(unit.sums[e]);
-        result.diverged += unit.rows[e].metrics.diverged;
-      }
-      result.failed += unit.failed;
-      a.results.trials_done.insert(n);
-      a.dirty = true;
-      if (--a.pending == 0) settings_done.push_back(p);
-      ++finished;
-      --running;
-      changed.notify_all();
-    }
-  };
-
   Progress progress(options.progress, result.units_total, result.units_before,
                     static_cast<int>(plan.estimators.size()));
-  const int jobs = std::min<int>(options.jobs, std::max<size_t>(pending.size(), 1));
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs && !pending.empty(); ++j) threads.emplace_back(worker);
-
-  // The main thread checkpoints and reports; workers only compute and fold.
-  auto checkpoint = [&]() {
-    std::vector<std::pair<int, std::string>> writes;
-    std::vector<std::string> finished_names;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      for (auto& [p, a] : active) {
-        if (!a.dirty) continue;
-        writes.emplace_back(plan.preset.settings[p].index, SerializeSettingResults(a.results));
-        a.dirty = false;
-      }
-      for (int p : settings_done) {
-        finished_names.push_back(plan.preset.settings[p].name);
-        active.erase(p);  // written above; its memory is released
-      }
-      settings_done.clear();
-    }
-    for (const auto& [index, text] : writes) {
-      core::WriteFileAtomic(SettingStatePath(dir, index), text);
-    }
-    return finished_names;
-  };
-  auto last_checkpoint = Clock::now();
-  while (true) {
-    std::unique_lock<std::mutex> lock(mutex);
-    changed.wait_for(lock, std::chrono::milliseconds(200));
-    const bool idle = running == 0 && (next >= pending.size() || stop_requested() || worker_error);
-    const bool setting_finished = !settings_done.empty();
-    const int finished_now = finished;
-    lock.unlock();
-    progress.Update(finished_now);
-    const bool due = Clock::now() - last_checkpoint >=
-                     std::chrono::duration<double>(options.checkpoint_interval_s);
-    if (due || setting_finished || idle) {
-      for (const std::string& name : checkpoint()) progress.SettingDone(name, finished_now);
-      last_checkpoint = Clock::now();
-    }
-    if (idle) break;
-  }
-  for (std::thread& t : threads) t.join();
-  checkpoint();
+  UnitPool pool(world, options, plan, out_dir, std::move(pending));
+  pool.Start(options.jobs);
+  SuperviseUntilIdle(&pool, &progress, options.checkpoint_interval_s);
+  pool.Join();
+  pool.Checkpoint();
   progress.Finish();
-  if (worker_error) std::rethrow_exception(worker_error);
+  pool.RethrowWorkerError();
 
+  const int finished = pool.finished();
   result.units_run = finished;
+  result.diverged = pool.diverged();
+  result.failed = pool.failed();
   result.complete = result.units_before + finished == result.units_total;
   result.interrupted = !result.complete;
   result.estimator_trials =
       (result.units_before + finished) * static_cast<int>(plan.estimators.size());
-  const std::vector<SettingSummary> summaries =
-      WriteResultFiles(dir, plan.manifest, result.complete && options.num_shards == 1);
-  result.summaries = summaries;
-  result.timings = AppendTimingMedians(dir, plan.manifest);
+  result.summaries =
+      WriteResultFiles(out_dir, plan.manifest, result.complete && options.num_shards == 1);
+  result.timings = AppendTimingMedians(out_dir, plan.manifest);
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-  return result;
-}
-
-std::string MergeResult::BriefReport() const {
-  std::ostringstream out;
-  out << "merged " << shards << " shards, " << units << " (setting, trial) units\n";
-  for (const SettingSummary& s : summaries) out << "  " << s.BriefReport() << "\n";
-  for (const EstimatorTiming& t : timings) out << "  " << t.BriefReport() << "\n";
-  return out.str();
-}
-
-MergeResult MergeShards(const std::string& out_dir, const std::vector<std::string>& shard_dirs) {
-  if (shard_dirs.empty()) throw InvalidInput("merge: give the shard folders to merge");
-  std::vector<Manifest> manifests;
-  for (const std::string& d : shard_dirs) {
-    std::error_code ec;
-    if (!fs::exists(ManifestPath(d), ec)) {
-      throw InvalidInput(d + ": not a sweep folder (no manifest.json)");
-    }
-    manifests.push_back(Manifest::FromJson(core::ReadFile(ManifestPath(d)), ManifestPath(d)));
-  }
-  const Manifest& first = manifests[0];
-  const int n = first.num_shards;
-  std::vector<std::string> by_shard(n);
-  for (size_t i = 0; i < manifests.size(); ++i) {
-    const std::string diff =
-        ConfigurationDifference(first.configuration, manifests[i].configuration);
-    if (!diff.empty()) {
-      throw InvalidInput(shard_dirs[i] + ": another configuration than " + shard_dirs[0] + ": " +
-                         diff);
-    }
-    if (manifests[i].num_shards != n) {
-      throw InvalidInput(shard_dirs[i] + ": is one of " + std::to_string(manifests[i].num_shards) +
-                         " shards, " + shard_dirs[0] + " one of " + std::to_string(n));
-    }
-    const int s = manifests[i].shard;
-    if (!by_shard[s].empty()) {
-      throw InvalidInput(shard_dirs[i] + " and " + by_shard[s] + " are both shard " +
-                         std::to_string(s) + " of " + std::to_string(n));
-    }
-    by_shard[s] = shard_dirs[i];
-  }
-  std::string missing;
-  for (int s = 0; s < n; ++s) {
-    if (by_shard[s].empty()) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
-  }
-  if (!missing.empty()) {
-    throw InvalidInput("merge: missing shard(s) " + missing + " of " + std::to_string(n) +
-                       " (shards are numbered from 0)");
-  }
-  if (!EmptyOrMissing(out_dir)) {
-    throw InvalidInput("--out: '" + out_dir + "' exists and is not empty");
-  }
-  // Every shard must be complete before anything is written.
-  const int num_settings = static_cast<int>(first.settings.size());
-  for (int s = 0; s < n; ++s) {
-    const auto units = ShardUnits(num_settings, first.trials, s, n);
-    std::vector<std::set<int>> done(num_settings);
-    for (int p = 0; p < num_settings; ++p) {
-      done[p] =
-          LoadSettingResults(by_shard[s], first.settings[p].index, first.estimators).trials_done;
-    }
-    int absent = 0;
-    for (const auto& [p, t] : units) absent += !done[p].count(t);
-    if (absent > 0) {
-      throw InvalidInput(by_shard[s] + " (shard " + std::to_string(s) + " of " + std::to_string(n) +
-                         ") misses " + std::to_string(absent) + " of " +
-                         std::to_string(units.size()) +
-                         " trials; finish it with the same command and --resume");
-    }
-  }
-  Manifest merged = first;
-  merged.shard = 0;
-  merged.num_shards = 1;
-  CreateSweepFolder(out_dir, merged.ToJson(), "out");
-  MergeResult result;
-  result.shards = n;
-  try {
-    for (const SweepSetting& setting : first.settings) {
-      SettingResults all;
-      all.setting_index = setting.index;
-      all.estimators = first.estimators;
-      all.sums.resize(first.estimators.size());
-      for (int s = 0; s < n; ++s) {
-        all.Merge(LoadSettingResults(by_shard[s], setting.index, first.estimators), by_shard[s]);
-      }
-      for (int t = 0; t < first.trials; ++t) {
-        if (!all.trials_done.count(t)) {
-          throw InvalidInput("merge: trial " + std::to_string(t) + " of setting " + setting.name +
-                             " is in no shard");
-        }
-      }
-      result.units += static_cast<int>(all.trials_done.size());
-      core::WriteFileAtomic(SettingStatePath(out_dir, setting.index), SerializeSettingResults(all));
-    }
-    result.summaries = WriteResultFiles(out_dir, merged, true);
-    result.timings = AppendTimingMedians(out_dir, merged);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(out_dir, ec);  // created above by this merge: leave nothing partial
-    throw;
-  }
   return result;
 }
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "experiments/cli/command_line.h"
-#include "experiments/sweep.h"
+#include "experiments/merge.h"
 
 namespace viomc::experiments {
 

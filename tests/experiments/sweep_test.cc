@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "experiments/merge.h"
 #include "tests/testing/files.h"
 
 namespace viomc::experiments {
