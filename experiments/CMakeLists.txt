@@ -1,9 +1,15 @@
 # The experiment library: trial runner (and later sweeps, result store, report).
 add_library(viomc_experiments
+  trial_metrics.cc
   trial_runner.cc
   sweep_presets.cc
+  sweep_folder.cc
   sweep.cc
-  result_store.cc
+  merge.cc
+  exact_sums.cc
+  checkpoint.cc
+  manifest.cc
+  result_files.cc
 )
 target_link_libraries(viomc_experiments PUBLIC viomc_simulation viomc_estimators viomc_evaluation
                       Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
