@@ -31,6 +31,8 @@ target_compile_definitions(viomc PRIVATE VIOMC_VERSION="${PROJECT_VERSION}"
                            VIOMC_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report/report.py")
 
 # Installed layout: bin/viomc with bin/report/report.py next to it, where `viomc report` looks
-# first (a build tree uses the source path compiled in as VIOMC_REPORT_SCRIPT).
+# first (a build tree uses the source path compiled in as VIOMC_REPORT_SCRIPT), and the script's
+# package bin/report/viomc_report/ beside it, which Python finds from the script's own folder.
 install(TARGETS viomc RUNTIME DESTINATION bin)
 install(FILES report/report.py DESTINATION bin/report)
+install(DIRECTORY report/viomc_report DESTINATION bin/report FILES_MATCHING PATTERN "*.py")

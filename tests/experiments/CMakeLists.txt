@@ -25,7 +25,8 @@ add_dependencies(viomc_sweep_golden_test viomc)
 viomc_add_test(viomc_report_command_test SOURCES report_command_test.cc)
 target_compile_definitions(viomc_report_command_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_report_command_test viomc)
-# report.py's helpers (the vertical scale of the box plots) as Python unit tests.
+# report.py and its package viomc_report as Python unit tests: the box plots' vertical scale,
+# the metric list and experiments read from report_data.json, the script end to end.
 add_test(NAME ReportScript.Helpers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py
                  ${PROJECT_SOURCE_DIR}/experiments/report/report.py)

@@ -1,0 +1,1 @@
+"""The modules of report.py: data (report_data.json, statistics), figures, findings, page."""

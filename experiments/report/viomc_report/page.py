@@ -1,0 +1,211 @@
+"""The report's pages: index.html (configuration, findings, tables, figures, benchmark) and
+report.md (the same tables and findings as Markdown)."""
+
+import html
+import math
+import os
+
+import numpy as np
+
+from .data import ATE, COV_NORM, EXPERIMENTS, FRAMES, RPE, SCALE, TITLES, wilson
+from .figures import PLOTTED
+from .findings import NOT_TESTED, findings, fmt, verdict
+
+
+def experiment_table(sweep, experiment):
+    """Header and rows of an experiment's table. "cov norm": ||Sigma(t)||_F over the frames;
+    "NEES in band": fraction of frames whose average pose NEES is inside its 95% band."""
+    header = ["setting", "assumed px", "estimator", "trials", "diverged", "ATE median [m]",
+              "ATE mean [m]", "RPE median [m]", "RPE mean [m]", "cov norm median",
+              "cov norm mean", "rho median", "rho mean", "NEES in band", "P(ATE > 2 mean)"]
+    rows = []
+    for s in sweep.by_experiment[experiment]:
+        for est in sweep.estimators:
+            c = s["cells"][est]
+            k, n = c.tail()
+            lo, hi = wilson(k, n)
+            rows.append([s["name"], "%g" % s["assumed_sigma_px"], est,
+                         "%d/%d" % (len(c.trials), sweep.info["trials"]), str(c.diverged),
+                         fmt(c.median(ATE)), fmt(c.mean(ATE)), fmt(c.median(RPE)),
+                         fmt(c.mean(RPE)), fmt(c.median(COV_NORM)), fmt(c.mean(COV_NORM)),
+                         fmt(c.median(SCALE)), fmt(c.mean(SCALE)), fmt(c.nees_in_band(), 2),
+                         "%d/%d [%s, %s]" % (k, n, fmt(lo, 2), fmt(hi, 2)) if n else "n/a"])
+    return header, rows
+
+
+def metric_table(sweep, experiment):
+    """Header, rows and note of the table of every per-trial metric that report_data.json lists
+    (data["metrics"], in trials.csv order): its mean per setting and estimator."""
+    header = ["setting", "assumed px", "estimator"] + [
+        "%s [%s]" % (m["name"], m["unit"]) if m["unit"] else m["name"] for m in sweep.metrics]
+    rows = []
+    for s in sweep.by_experiment[experiment]:
+        for est in sweep.estimators:
+            c = s["cells"][est]
+            means = [c.mean(m["name"]) for m in sweep.metrics]
+            rows.append([s["name"], "%g" % s["assumed_sigma_px"], est] + [
+                "%.1f" % v if m["integer"] and math.isfinite(v) else fmt(v)
+                for m, v in zip(sweep.metrics, means)])
+    note = ("Every metric of trials.csv, its mean over the trials that did not diverge: %s."
+            % "; ".join("%s: %s" % (m["name"], m["brief"]) for m in sweep.metrics))
+    return header, rows, note
+
+
+def benchmark_table(sweep):
+    """Per estimator: wall time per frame and per trial, real-time factor, divergences."""
+    header = ["estimator", "trials", "ms/frame median", "ms/frame p90", "s/trial median",
+              "s/trial p90", "real-time factor (median)", "diverged"]
+    period = sweep.data["frame_period_s"]
+    rows = []
+    for est in sweep.estimators:
+        trials = [t for s in sweep.data["settings"] for t in s["cells"][est].trials]
+        wall = np.array([t["wall_time_s"] for t in trials], float)
+        frames = np.array([t[FRAMES] for t in trials], float)
+        ok = (wall > 0) & (frames > 0)
+        if not ok.any():
+            rows.append([est, str(len(trials))] + ["n/a"] * 5 + ["0"])
+            continue
+        per_frame = 1e3 * wall[ok] / frames[ok]
+        realtime = frames[ok] * period / wall[ok]
+        rows.append([est, str(len(trials)), fmt(np.median(per_frame), 3),
+                     fmt(np.percentile(per_frame, 90), 3), fmt(np.median(wall[ok]), 3),
+                     fmt(np.percentile(wall[ok], 90), 3), fmt(np.median(realtime), 3),
+                     str(sum(t["diverged"] for t in trials))])
+    return header, rows
+
+
+def configuration_rows(sweep):
+    """(option, value) rows describing the run."""
+    info = sweep.info
+    rows = [["preset", info["preset"]], ["estimators", ", ".join(info["estimators"])],
+            ["trials per setting", str(info["trials"])], ["seed", str(info["seed"])],
+            ["world seed", str(info["world_seed"])],
+            ["duration [s]", info["configuration"].get("duration", "?")],
+            ["program", "viomc %s (%s)" % (info["version"], info["git_commit"] or "commit unknown")],
+            ["sweep folder", info["folder"]]]
+    if info["num_shards"] > 1:
+        rows.append(["shard", "%d of %d" % (info["shard"], info["num_shards"])])
+    traj = sweep.data["trajectory"]
+    rows.append(["path length [m]", fmt(traj["path_length_m"])])
+    return rows
+
+
+def html_table(header, rows):
+    """An HTML table of text cells (escaped)."""
+    head = "".join("<th>%s</th>" % html.escape(h) for h in header)
+    body = "".join("<tr>%s</tr>" % "".join("<td>%s</td>" % html.escape(c) for c in r)
+                   for r in rows)
+    return "<table><thead><tr>%s</tr></thead><tbody>%s</tbody></table>\n" % (head, body)
+
+
+def md_table(header, rows):
+    """A Markdown table of text cells."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(c.replace("|", "/") for c in r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def figure_html(name, caption):
+    """A figure's PNG with its caption and a link to its SVG."""
+    return ('<figure><img src="figures/%s.png" alt="%s"><figcaption>%s '
+            '(<a href="figures/%s.svg">SVG</a>)</figcaption></figure>\n'
+            % (name, html.escape(caption), html.escape(caption), name))
+
+
+CSS = """body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em;color:#222}
+table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:0.85em}
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}
+td:nth-child(-n+3){text-align:left}img{width:100%}
+figure{display:inline-block;vertical-align:top;width:48%;margin:0.5em 0.5%}
+.held{color:#060;font-weight:bold}.not-held{color:#a00;font-weight:bold}
+.untested{color:#666;font-style:italic}.missing{background:#fff4d6;padding:0.5em 1em}"""
+
+
+def write_pages(sweep, figures, out_dir):
+    """index.html and report.md."""
+    checked = findings(sweep)
+    h = ["<!DOCTYPE html><html><head><meta charset='utf-8'><title>viomc report: %s</title>"
+         "<style>%s</style></head><body>" % (html.escape(sweep.info["preset"]), CSS),
+         "<h1>viomc report: preset %s</h1>" % html.escape(sweep.info["preset"])]
+    md = ["# viomc report: preset %s\n" % sweep.info["preset"]]
+    h.append("<h2 id='configuration'>Configuration</h2>")
+    h.append(html_table(["option", "value"], configuration_rows(sweep)))
+    md += ["## Configuration\n", md_table(["option", "value"], configuration_rows(sweep))]
+    if sweep.missing:
+        h.append("<div class='missing' id='missing'><h2>What is missing</h2><ul>%s</ul></div>"
+                 % "".join("<li>%s</li>" % html.escape(m) for m in sweep.missing))
+        md += ["## What is missing\n"] + ["- %s" % m for m in sweep.missing] + [""]
+
+    h.append("<h2 id='findings'>Findings</h2><p>The paper's claims checked on this sweep, per "
+             "estimator (ATE: SE(3)-aligned RMSE; diverged trials left out of the means).</p><ul>")
+    md.append("## Findings\n")
+    for claim, results in checked:
+        h.append("<li><b>%s</b><ul>" % html.escape(claim))
+        md.append("- **%s**" % claim)
+        for est, held, numbers in results:
+            css = {True: "held", False: "not-held", None: "untested"}[held]
+            if held is None and numbers.startswith(NOT_TESTED):
+                numbers = numbers[len(NOT_TESTED):].strip(" :") or "-"
+            h.append("<li>%s: <span class='%s'>%s</span> &mdash; %s</li>"
+                     % (html.escape(est), css, verdict(held), html.escape(numbers)))
+            md.append("  - %s: **%s** — %s" % (est, verdict(held), numbers))
+        h.append("</ul></li>")
+    h.append("</ul>")
+    md.append("")
+
+    h.append("<h2 id='trajectory'>The trajectory</h2>")
+    if "trajectory" in figures:
+        h.append(figure_html("trajectory", "Ground-truth path of the sweep's world and its "
+                             "body-frame inputs."))
+    md += ["## Figures\n", "See index.html; the figures are in figures/ (PNG and SVG).\n"]
+    for experiment in EXPERIMENTS:
+        h.append("<h2 id='%s'>%s</h2>" % (experiment, html.escape(TITLES[experiment])))
+        md.append("## %s\n" % TITLES[experiment])
+        if not sweep.by_experiment[experiment]:
+            h.append("<p class='untested'>%s.</p>" % NOT_TESTED)
+            md.append("%s.\n" % NOT_TESTED)
+            continue
+        header, rows = experiment_table(sweep, experiment)
+        h.append(html_table(header, rows))
+        md.append(md_table(header, rows))
+        note = ("ATE: SE(3)-aligned RMSE; RPE: translation over 1 s; cov norm: ||Sigma(t)||_F "
+                "over the frames; rho: scale factor; NEES in band: fraction of frames whose "
+                "average pose NEES is inside its chi-square 95% band; P(ATE > 2 mean) with its "
+                "95% Wilson interval. Diverged trials are counted, not plotted.")
+        h.append("<p>%s</p>" % html.escape(note))
+        md.append(note + "\n")
+        header, rows, note = metric_table(sweep, experiment)
+        h.append("<p>%s</p>" % html.escape(note))
+        h.append(html_table(header, rows))
+        md += [note + "\n", md_table(header, rows)]
+        for plotted in PLOTTED:
+            name = "%s-%s" % (experiment, plotted.figure)
+            if name in figures:
+                h.append(figure_html(name, "%s: %s. Boxes Q1-Q3, median line, mean triangle, "
+                                     "whiskers 1.5 IQR, fliers; one box per estimator."
+                                     % (TITLES[experiment], plotted.title)))
+        if experiment == "attribution" and "attribution-means" in figures:
+            h.append(figure_html("attribution-means", "Means against eta on log-log axes with "
+                                 "a fitted exponential per estimator."))
+        if "%s-nees" % experiment in figures:
+            h.append(figure_html("%s-nees" % experiment, "Average NEES over time and its "
+                                 "chi-square 95% band."))
+
+    header, rows = benchmark_table(sweep)
+    h.append("<h2 id='benchmark'>Benchmark</h2><p>Wall time of each estimator per trial (from "
+             "the trials' timings; not deterministic). Real-time factor = simulated time / wall "
+             "time.</p>" + html_table(header, rows))
+    md += ["## Benchmark\n", md_table(header, rows)]
+    # A self-check for browsers and headless tests: how many figures decoded after load.
+    h.append("<p id='figures-loaded'></p><script>window.addEventListener('load', function () {"
+             "var images = document.images, ok = 0;"
+             "for (var i = 0; i < images.length; i++) {"
+             "if (images[i].complete && images[i].naturalWidth > 0) ok++; }"
+             "var p = document.getElementById('figures-loaded');"
+             "p.setAttribute('data-loaded', ok); p.setAttribute('data-total', images.length);"
+             "p.textContent = ok + ' of ' + images.length + ' figures loaded'; });</script>")
+    h.append("</body></html>\n")
+    with open(os.path.join(out_dir, "index.html"), "w") as f:
+        f.write("\n".join(h))
+    with open(os.path.join(out_dir, "report.md"), "w") as f:
+        f.write("\n".join(md))
