@@ -118,7 +118,8 @@ td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}
 td:nth-child(-n+3){text-align:left}img{width:100%}
 figure{display:inline-block;vertical-align:top;width:48%;margin:0.5em 0.5%}
 .held{color:#060;font-weight:bold}.not-held{color:#a00;font-weight:bold}
-.untested{color:#666;font-style:italic}.missing{background:#fff4d6;padding:0.5em 1em}"""
+.untested{color:#666;font-style:italic}.missing{background:#fff4d6;padding:0.5em 1em}
+.wide{overflow-x:auto}"""
 
 
 def write_pages(sweep, figures, out_dir):
@@ -176,7 +177,7 @@ def write_pages(sweep, figures, out_dir):
         md.append(note + "\n")
         header, rows, note = metric_table(sweep, experiment)
         h.append("<p>%s</p>" % html.escape(note))
-        h.append(html_table(header, rows))
+        h.append("<div class='wide'>%s</div>" % html_table(header, rows))
         md += [note + "\n", md_table(header, rows)]
         for plotted in PLOTTED:
             name = "%s-%s" % (experiment, plotted.figure)
