@@ -1,4 +1,4 @@
-"""The paper's claims checked on one sweep: per claim and estimator, held or not, and the numbers."""
+"""The paper's claims checked on one sweep: per claim and estimator, held or not, and why."""
 
 import math
 

@@ -4,7 +4,6 @@
 Usage: report_test.py PATH/TO/report.py
 """
 
-import copy
 import json
 import os
 import subprocess
