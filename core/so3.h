@@ -1,7 +1,7 @@
 /// SO(3) and SE(3) on Eigen: exponential and logarithm maps, hat/vee, and the Jacobians of SO(3).
 ///
 /// Written here because Sophus is not packaged in Debian (see third_party_notes.md).
-/// Conventions (SPEC.md section 2):
+/// Conventions (docs/design.md section 2):
 ///   Exp(phi + d) ~= Exp(phi) * Exp(Jr(phi) d)      right Jacobian Jr
 ///   Exp(phi + d) ~= Exp(Jl(phi) d) * Exp(phi)      left Jacobian  Jl(phi) = Jr(-phi) = R * Jr(phi)
 ///   Log(R * Exp(d)) ~= Log(R) + Jr^-1(Log R) d

@@ -1,4 +1,4 @@
-/// Time in viomc: int64 nanoseconds in data, double seconds in math (SPEC.md section 2).
+/// Time in viomc: int64 nanoseconds in data, double seconds in math (docs/design.md section 2).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-/// Feature triangulation shared by the estimators (SPEC.md section 5): the two-view method that
+/// Feature triangulation shared by the estimators (docs/design.md section 5): the two-view method that
 /// minimizes angular error, after S. H. Lee and J. Civera, "Closed-form optimal two-view
 /// triangulation based on angular errors", ICCV 2019, and a multi-view Gauss-Newton refinement
 /// of an anchored inverse-depth point on pixel reprojection error.
@@ -23,7 +23,7 @@
 ///   l_0 = (T_01 x b') . w / |w|^2,   l_1 = (T_01 x a') . w / |w|^2,
 /// and X_0 is the mean of the two (coincident, up to rounding) ray points.
 ///
-/// Why L2 rather than L-infinity: the pixel noise of the simulation (SPEC section 4) is i.i.d.
+/// Why L2 rather than L-infinity: the pixel noise of the simulation (docs/design.md section 4) is i.i.d.
 /// Gaussian in both views, and for small angles the sum of squared sines is the sum of squared
 /// angular errors, so the L2 solution is the (approximate) maximum-likelihood two-view point,
 /// consistent with the least-squares refinement below and with the smoother's reprojection

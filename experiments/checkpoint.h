@@ -1,6 +1,6 @@
 /// Checkpoints of a sweep: state/setting-<index>.txt holds everything finished of one setting
 /// (the trials done, one row per estimator and trial, the exact sums), and is the authoritative
-/// copy of its results (SPEC.md section 10).
+/// copy of its results (docs/design.md section 10).
 ///
 /// Each setting's results live in one file written atomically (temp + rename), so a setting is
 /// always either at its previous or its next checkpoint and its rows, sums and trial set agree.

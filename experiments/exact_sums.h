@@ -1,4 +1,4 @@
-/// Exact accumulation of per-frame sums over trials (SPEC.md sections 6 and 10).
+/// Exact accumulation of per-frame sums over trials (docs/design.md sections 6 and 10).
 ///
 /// Per-frame sums over trials are kept as 128-bit integers counting units of 2^-72
 /// (kFixedFractionBits): every term x is rounded once, alone, to round(x 2^72), so the sum of a

@@ -1,5 +1,5 @@
 /// The manifest of a sweep folder (manifest.json): the resolved configuration, preset, settings,
-/// seeds, program version and shard (SPEC.md sections 7 and 10).
+/// seeds, program version and shard (docs/design.md sections 7 and 10).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 /// Merging the complete shard folders of one sweep into the folder an unsharded run writes
-/// (SPEC.md section 10).
+/// (docs/design.md section 10).
 #pragma once
 
 #include <string>

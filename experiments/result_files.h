@@ -1,4 +1,4 @@
-/// The files of a sweep folder derived from its checkpoints (SPEC.md sections 6, 7 and 10).
+/// The files of a sweep folder derived from its checkpoints (docs/design.md sections 6, 7 and 10).
 ///
 /// Folder layout:
 ///   manifest.json               the resolved configuration, preset, seeds, version, shard

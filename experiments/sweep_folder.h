@@ -1,5 +1,5 @@
 /// A sweep folder's life: created atomically with its manifest, checked before a --resume, and
-/// the (setting, trial) units each shard holds (SPEC.md section 10).
+/// the (setting, trial) units each shard holds (docs/design.md section 10).
 #pragma once
 
 #include <string>

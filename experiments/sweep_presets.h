@@ -1,4 +1,4 @@
-/// The paper's experiments as named presets of settings (SPEC.md section 8).
+/// The paper's experiments as named presets of settings (docs/design.md section 8).
 ///
 /// Every setting carries a stable index, used as TrialKey.setting, and a stable name. The index
 /// is the setting's position in the `paper` preset (noise 0-9, noise-inflated 10-19, drift 20-31,

@@ -1,4 +1,4 @@
-/// The per-trial metrics (SPEC.md section 6 and issue 4), declared once.
+/// The per-trial metrics (docs/design.md section 6), declared once.
 ///
 /// TrialMetrics holds them and TrialMetricColumns() lists each one's name, unit, meaning and
 /// field, in trials.csv column order. trials.csv, the checkpoints, the row of a failed trial,

@@ -1,5 +1,5 @@
 /// One Monte-Carlo trial: feed a trial's sensor data to an estimator, record its causal estimate
-/// at every frame, and measure it against the ground truth (SPEC.md sections 5 and 6).
+/// at every frame, and measure it against the ground truth (docs/design.md sections 5 and 6).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-/// The three corruptions of the feature tracks (SPEC.md section 4), each its own component and
+/// The three corruptions of the feature tracks (docs/design.md section 4), each its own component and
 /// its own random stream, so enabling one never shifts the draws of another.
 #pragma once
 

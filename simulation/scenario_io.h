@@ -1,4 +1,4 @@
-/// The scenario folder of `viomc simulate` (SPEC.md section 7), so that outside tools can replay a
+/// The scenario folder of `viomc simulate` (docs/design.md section 7), so that outside tools can replay a
 /// trial: ground truth at every IMU tick, the IMU, the tracks, the points, Kalibr-style YAML.
 #pragma once
 

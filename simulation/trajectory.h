@@ -1,5 +1,5 @@
 /// The paper's sufficiently exciting trajectory: spatial linear acceleration and angular velocity
-/// as random walks, kept inside bounds by sign flips (SPEC.md section 3).
+/// as random walks, kept inside bounds by sign flips (docs/design.md section 3).
 #pragma once
 
 #include <cstdint>
@@ -58,7 +58,7 @@ struct TrajectorySample {
 /// the spatial acceleration inside a tick is R(t) accel_b + gravity_s, which equals alpha_s at the
 /// start of the tick and departs from it by at most |omega| dt |accel_b| within it.
 /// The last sample's inputs are drawn but never integrated. Rules applied after each tick's draw:
-/// the flip rule on position, on velocity, on theta (SPEC.md section 3), then the position guard.
+/// the flip rule on position, on velocity, on theta (docs/design.md section 3), then the position guard.
 std::vector<TrajectorySample> SimulateTrajectory(const TrajectoryOptions& options,
                                                  core::RandomStream* rng);
 

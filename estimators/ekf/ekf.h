@@ -1,4 +1,4 @@
-/// `ekf`: the XIVO-style EKF (SPEC.md section 5.1) behind the Estimator interface.
+/// `ekf`: the XIVO-style EKF (docs/design.md section 5.1) behind the Estimator interface.
 ///
 /// State: IMU (R_sb, T_sb, V_sb, b_g, b_a), extrinsics g_bc (prior std 1e-5: effectively known),
 /// reference groups and up to max_features features in group coordinates (ekf_state.h).

@@ -1,4 +1,4 @@
-/// Options of the XIVO-style EKF (SPEC.md section 5.1); defaults are the paper's configuration.
+/// Options of the XIVO-style EKF (docs/design.md section 5.1); defaults are the paper's configuration.
 #pragma once
 
 #include <string>

@@ -8,7 +8,7 @@
 ///   r_V  = R_i^T (V_j - V_i - gravity_s Dt) - dV                          (eq. imu_r_vel)
 ///   r_bg = b_g_j - b_g_i,  r_ba = b_a_j - b_a_i                          (eq. imu_r_bias)
 /// whitened as S r with S^T S = blockdiag(Sigma_preint^-1, (s_bg^2 Dt I)^-1, (s_ba^2 Dt I)^-1):
-/// the bias walk over Dt has variance density^2 Dt (SPEC.md section 3).
+/// the bias walk over Dt has variance density^2 Dt (docs/design.md section 3).
 ///
 /// Tangent Jacobians (right perturbations R <- R Exp(phi); Jr^-1 = Jr^-1(r_R)), with
 /// u_P = T_j - T_i - V_i Dt - gravity_s Dt^2 / 2 and u_V = V_j - V_i - gravity_s Dt:

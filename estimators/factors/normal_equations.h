@@ -1,4 +1,4 @@
-/// Linearization of factors into normal equations (SPEC.md section 5.2).
+/// Linearization of factors into normal equations (docs/design.md section 5.2).
 ///
 /// Normal equations (eq. normal_equations): at the current values, every factor f with whitened
 /// residual r_f and tangent Jacobian J_f (J_ambient * PlusJacobian) adds

@@ -3,7 +3,7 @@
 ///
 ///   Plus (eq. pose_plus):   (q, T) [+] (d_theta, d_T) = (q * q(Exp(d_theta)), T + d_T)
 ///   Minus (eq. pose_minus): (q1, T1) [-] (q0, T0) = (Log(R0^T R1), T1 - T0)
-/// so R <- R Exp(d_theta) as everywhere in viomc (SPEC.md section 2), and the tangent order
+/// so R <- R Exp(d_theta) as everywhere in viomc (docs/design.md section 2), and the tangent order
 /// (rotation, translation) is that of core::NavBlock. The rotation is a right perturbation, which
 /// ceres::EigenQuaternionManifold (a left one, q <- q(delta) * q) does not give.
 ///

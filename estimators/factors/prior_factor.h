@@ -1,4 +1,4 @@
-/// The linear prior that marginalized factors leave behind (SPEC.md section 5.2).
+/// The linear prior that marginalized factors leave behind (docs/design.md section 5.2).
 ///
 /// Linear prior (eq. prior): the marginalized factors, to second order about the linearization
 /// point x0 (fixed from then on), are 0.5 |r0 + J (x [-] x0)|^2 + const with

@@ -1,5 +1,5 @@
 /// The Schur complement of normal equations (normal_equations.h) and the scaled pseudo-inverse it
-/// uses (SPEC.md section 5.2).
+/// uses (docs/design.md section 5.2).
 ///
 /// Schur complement (eq. schur): for variables split into marginalized m and kept k,
 ///   H* = H_kk - H_km H_mm^+ H_mk,   b* = b_k - H_km H_mm^+ b_m

@@ -1,4 +1,4 @@
-/// `swf`: the sliding-window smoother on Ceres (SPEC.md section 5.2) behind the Estimator
+/// `swf`: the sliding-window smoother on Ceres (docs/design.md section 5.2) behind the Estimator
 /// interface.
 ///
 /// pose_manifold.h and the factors' headers named below are in estimators/factors/; window.h keeps

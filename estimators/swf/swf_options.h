@@ -1,4 +1,4 @@
-/// Options of the sliding-window smoother (SPEC.md section 5.2).
+/// Options of the sliding-window smoother (docs/design.md section 5.2).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-/// `viomc`: one program, one sub-command per task (SPEC.md section 9).
+/// `viomc`: one program, one sub-command per task (docs/design.md section 9).
 #include <iostream>
 #include <string>
 #include <vector>

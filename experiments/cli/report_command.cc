@@ -1,5 +1,5 @@
 /// `viomc report`: the paper's figures, the estimators side by side and the paper's findings
-/// checked, from one sweep folder (SPEC.md sections 6, 8, 9).
+/// checked, from one sweep folder (docs/design.md sections 6, 8, 9).
 ///
 /// The work is split in two. This command reads the sweep with the sweep's own parsers
 /// (manifest.h, checkpoint.h): the manifest, and each setting's checkpoint in state/, which is the

@@ -1,4 +1,4 @@
-/// The presets are the paper's settings (SPEC.md section 8) with stable indices and names.
+/// The presets are the paper's settings (docs/design.md section 8) with stable indices and names.
 #include "experiments/sweep_presets.h"
 
 #include <gtest/gtest.h>

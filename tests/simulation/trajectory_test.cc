@@ -73,7 +73,7 @@ TEST(Trajectory, WithoutTheGuardTheFlipRuleAloneOvershoots) {
 }
 
 TEST(Trajectory, PathLengthIsInThePapersRange) {
-  // The paper reports 127.76 m over 80 s (SPEC.md: ~130-140 m); world seeds 0-7 give 136-147 m.
+  // The paper reports 127.76 m over 80 s (the original brief expected ~130-140 m); world seeds 0-7 give 136-147 m.
   // Accept +-20 % of the paper's figure.
   for (uint64_t seed : {0, 1, 2, 3}) {
     const double length = PathLength(Simulate(seed));
@@ -83,7 +83,7 @@ TEST(Trajectory, PathLengthIsInThePapersRange) {
 }
 
 TEST(Trajectory, RotationFollowsTheSpatialAngularVelocity) {
-  // R_k+1 = Exp(omega_s dt) R_k (SPEC.md section 3), to rounding.
+  // R_k+1 = Exp(omega_s dt) R_k (docs/design.md section 3), to rounding.
   const auto t = Simulate(5, 5.0);
   const double dt = core::ToSeconds(core::kImuPeriodNs);
   for (size_t k = 0; k + 1 < t.size(); ++k) {
