@@ -38,8 +38,9 @@ FeatureInitializer::FeatureInitializer(const EkfOptions& options, const core::Pi
   triangulation_.min_parallax_rad = options.min_parallax_deg * M_PI / 180.0;
   triangulation_.min_depth = options.min_depth;
   triangulation_.max_depth = options.max_depth;
-  // Corrections larger than ~5 pixel sigmas are outliers or misattributions.
-  triangulation_.max_angular_error_rad = std::max(1e-4, 5.0 * sigma_px / camera.fx);
+  // Corrections larger than ~5 pixel sigmas (at most a right angle) are outliers or
+  // misattributions.
+  triangulation_.max_angular_error_rad = std::clamp(5.0 * sigma_px / camera.fx, 1e-4, M_PI / 2);
 }
 
 void FeatureInitializer::AddFrame(int64_t frame, const core::Pose& g_sc,

@@ -132,7 +132,7 @@ class Swf::Impl {
     triangulation_.min_depth = options_.min_depth;
     triangulation_.max_depth = options_.max_depth;
     triangulation_.max_angular_error_rad =
-        std::max(1e-4, 5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx);
+        std::clamp(5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx, 1e-4, M_PI / 2);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
     landmark_values_.assign(3 * static_cast<size_t>(options_.max_landmarks), 0.0);
