@@ -2,7 +2,9 @@
 /// (SPEC.md section 5). Estimators see only core types: what a real sensor stack would give them.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -57,6 +59,15 @@ struct EstimatorStats {
 };
 
 /// A causal visual-inertial estimator. Not copyable; no threads or queues inside.
+///
+/// The contract every estimator keeps (tests/estimators/estimator_contract_test.cc checks it for
+/// each name of EstimatorNames()): started at the truth and fed noise-free IMU samples and exact
+/// pixels, it follows the truth to rounding; under gross corruption (misattributed tracks, pixel
+/// noise far from assumed_sigma_px) it neither crashes nor throws, and its estimate is finite or
+/// shows its failure (non-finite, not positive definite or far off: what
+/// experiments::RunTrial records as a divergence); the same calls give the same bits on any
+/// thread; frames out of order are ignored (AddFrame); before the first frame, Latest() is the
+/// prior.
 class Estimator {
  public:
   virtual ~Estimator() = default;
@@ -67,15 +78,39 @@ class Estimator {
   virtual void Initialize(const core::NavState& x0, const core::NavCovariance& P0) = 0;
   /// One IMU sample, held over [s.t_ns, next sample); samples come in time order.
   virtual void AddImu(const core::ImuSample& s) = 0;
-  /// One frame of tracks (track id + pixel); its time must not precede the last IMU sample's.
+  /// One frame of tracks (track id + pixel). A frame out of order is ignored (no estimate,
+  /// covariance or counter changes, nothing thrown): one whose time precedes the start time or
+  /// the last IMU sample's, or does not follow the previous frame's (FrameOrder says which).
   virtual void AddFrame(const core::FeatureFrame& f) = 0;
-  /// The causal estimate at the newest frame (or IMU sample) with its 15x15 covariance.
+  /// The causal estimate at the newest frame (or IMU sample) with its 15x15 covariance. Before
+  /// the first frame it is the prior: exactly x0 and P0 right after Initialize; after IMU
+  /// samples either still x0 and P0 (the smoother) or x0 and P0 propagated through them to the
+  /// last sample's time (the EKF).
   virtual core::NavEstimate Latest() const = 0;
   /// Counters and timings so far.
   virtual EstimatorStats Stats() const = 0;
 
  protected:
   Estimator() = default;
+};
+
+/// The order rule of Estimator::AddFrame, for estimators to share: a frame is taken when its time
+/// is not before the start, not before the last IMU sample's and after the previous taken frame's.
+class FrameOrder {
+ public:
+  /// At Initialize: only the start time counts.
+  void Start(int64_t t0_ns) { earliest_ns_ = t0_ns; }
+  /// At AddImu: later frames must not precede this sample.
+  void Imu(int64_t t_ns) { earliest_ns_ = std::max(earliest_ns_, t_ns); }
+  /// At AddFrame: true (and remembered) when a frame at t_ns is in order, false to ignore it.
+  bool Take(int64_t t_ns) {
+    if (t_ns < earliest_ns_) return false;
+    earliest_ns_ = t_ns + 1;
+    return true;
+  }
+
+ private:
+  int64_t earliest_ns_ = std::numeric_limits<int64_t>::min();  ///< the earliest time taken next
 };
 
 /// Options of every estimator, one struct each (defined in their folders), plus the shared model.

@@ -52,6 +52,7 @@ void Ekf::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
       Eigen::Matrix<double, 6, 6>::Identity() * std::pow(options_.extrinsics_prior_std, 2);
   Phi_pending_.setIdentity();
   has_sample_ = false;
+  order_.Start(x0.t_ns);
 }
 
 void Ekf::PropagateTo(int64_t t_ns) {
@@ -78,6 +79,7 @@ void Ekf::FlushCovariance() {
 
 void Ekf::AddImu(const core::ImuSample& s) {
   const auto start = Clock::now();
+  order_.Imu(s.t_ns);
   PropagateTo(s.t_ns);
   if (!has_sample_ && s.t_ns > state_.imu.t_ns) state_.imu.t_ns = s.t_ns;
   last_sample_ = s;
@@ -86,6 +88,7 @@ void Ekf::AddImu(const core::ImuSample& s) {
 }
 
 void Ekf::AddFrame(const core::FeatureFrame& f) {
+  if (!order_.Take(f.t_ns)) return;
   const auto start = Clock::now();
   PropagateTo(f.t_ns);
   FlushCovariance();

@@ -52,6 +52,7 @@ class Ekf final : public Estimator {
   core::ImuSample last_sample_;
   int64_t frame_count_ = 0;
   int64_t next_group_id_ = 0;
+  FrameOrder order_;                      ///< which frames AddFrame takes
   std::vector<int64_t> rejected_tracks_;  ///< sorted: tracks ended by the gate
   EstimatorStats stats_;
 };

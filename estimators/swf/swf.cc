@@ -778,16 +778,20 @@ Swf::Swf(const SensorModel& sensors, const SwfOptions& options)
 Swf::~Swf() = default;
 
 void Swf::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
+  order_.Start(x0.t_ns);
   impl_->Initialize(x0, P0);
 }
 
 void Swf::AddImu(const core::ImuSample& s) {
   const auto start = Clock::now();
+  order_.Imu(s.t_ns);
   impl_->AddImu(s);
   impl_->stats_.propagate_time_s += Seconds(start);
 }
 
-void Swf::AddFrame(const core::FeatureFrame& f) { impl_->AddFrame(f); }
+void Swf::AddFrame(const core::FeatureFrame& f) {
+  if (order_.Take(f.t_ns)) impl_->AddFrame(f);
+}
 
 core::NavEstimate Swf::Latest() const { return impl_->latest_; }
 

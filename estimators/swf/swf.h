@@ -69,6 +69,7 @@ class Swf final : public Estimator {
  private:
   class Impl;
   std::unique_ptr<Impl> impl_;
+  FrameOrder order_;  ///< which frames AddFrame takes
 };
 
 }  // namespace viomc::estimators::swf
