@@ -1,4 +1,7 @@
 # Tests of estimators/ are added here.
+# The contract of estimators/estimator.h, for every name of EstimatorNames().
+viomc_add_test(viomc_estimator_contract_test SOURCES estimator_contract_test.cc
+               LIBS viomc_experiments)
 viomc_add_test(viomc_triangulation_test SOURCES triangulation_test.cc LIBS viomc_estimators)
 viomc_add_test(viomc_ekf_test SOURCES ekf_jacobians_test.cc LIBS viomc_estimators)
 viomc_add_test(viomc_ekf_trials_test SOURCES ekf_trials_test.cc LIBS viomc_experiments)

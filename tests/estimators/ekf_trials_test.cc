@@ -1,5 +1,5 @@
-/// Monte-Carlo behaviour of the EKF on the default world: noise-free accuracy, consistency (NEES)
-/// over seeded trials, accuracy and scale, and robustness to gross corruptions.
+/// Monte-Carlo behaviour of the EKF on the default world: consistency (NEES) over seeded trials,
+/// accuracy and scale. What every estimator must do is in estimator_contract_test.cc.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,20 +22,6 @@ TrialRecord RunEkf(const simulation::TrialOptions& trial_options, uint64_t seed,
   const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, {seed, 0, 0});
   return RunTrial(world, trial, "ekf", SensorsFor(world.options, trial_options, assumed),
                   estimators::EstimatorOptions{}, RunOptions{});
-}
-
-TEST(EkfTrials, NoiseFreeInputsFollowTheTruthToMillimetres) {
-  simulation::TrialOptions o;
-  o.imu = {0.0, 0.0, 0.0, 0.0};
-  const TrialRecord r = RunEkf(o, 0, 0.1);
-  ASSERT_FALSE(r.diverged) << r.diverged_reason;
-  ASSERT_EQ(r.estimates.size(), 2001u);
-  double max_error = 0.0;
-  for (size_t i = 0; i < r.estimates.size(); ++i) {
-    max_error = std::max(max_error, (r.estimates[i].x.T_sb - r.truth[i].T_sb).norm());
-  }
-  std::printf("noise-free: max position error over 80 s %.3g m\n", max_error);
-  EXPECT_LT(max_error, 1e-3);
 }
 
 TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
@@ -88,27 +74,6 @@ TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
   EXPECT_GT(scale, 0.95);
   EXPECT_LT(scale, 1.05);
   EXPECT_LT(ate_mean, 0.1);  // centimetres, not decimetres
-}
-
-TEST(EkfTrials, GrossCorruptionsNeverCrashOrEmitNaN) {
-  for (const simulation::CorruptionOptions& c : {simulation::CorruptionOptions{0.0, 0.0, 0.4},
-                                                 simulation::CorruptionOptions{0.0, 0.5, 0.0}}) {
-    simulation::TrialOptions o;
-    o.corruption = c;
-    const TrialRecord r = RunEkf(o, 3, 0.5);
-    std::printf("eta %.2f drift %.2f: %zu frames, diverged %d %s, %lld gated out\n", c.attribution,
-                c.drift_px, r.estimates.size(), r.diverged, r.diverged_reason.c_str(),
-                static_cast<long long>(r.stats.gating_rejections));
-    if (!r.diverged) {
-      EXPECT_EQ(r.estimates.size(), 2001u);
-      for (const auto& e : r.estimates) ASSERT_TRUE(e.x.T_sb.allFinite() && e.P.allFinite());
-    } else {
-      EXPECT_FALSE(r.diverged_reason.empty());
-    }
-    if (c.attribution > 0) {
-      EXPECT_GT(r.stats.gating_rejections, 0);
-    }
-  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 /// The smoother on whole simulated trials through the factory and the trial runner: accuracy
-/// over 10 seeded trials of the default world, gross corruptions that must never crash, and
-/// `viomc run --estimator swf` end to end (its files; bad options are one line and exit 2).
+/// over 10 seeded trials of the default world, and `viomc run --estimator swf` end to end (its
+/// files; bad options are one line and exit 2). What every estimator must do is in
+/// estimator_contract_test.cc.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -96,61 +97,6 @@ TEST(SwfTrials, TenTrialsOfTheDefaultWorldAreAccurate) {
   EXPECT_LE(Mean(scale), 1.05);
   // A loose bound that catches a broken smoother (the EKF gives ~0.01 m on this world).
   EXPECT_LT(Mean(ate), 0.2);
-}
-
-TEST(SwfTrials, ATrialIsBitReproducibleOnAnyThread) {
-  // The same trial run alone, and on two threads at once (each thread's allocations come from
-  // its own heap arena, so parameter blocks sit at other addresses), must give the same bits.
-  simulation::WorldOptions wo;
-  wo.trajectory.duration_s = 3.0;
-  const simulation::World world = simulation::MakeWorld(wo);
-  simulation::TrialOptions options;
-  options.corruption.sigma_px = 1.0;
-  const simulation::TrialData trial = simulation::MakeTrial(world, options, {4, 0, 0});
-  const estimators::SensorModel sensors = experiments::SensorsFor(world.options, options, 1.0);
-  auto run = [&] {
-    return experiments::RunTrial(world, trial, "swf", sensors, estimators::EstimatorOptions{},
-                                 experiments::RunOptions{});
-  };
-  const experiments::TrialRecord alone = run();
-  experiments::TrialRecord a, b;
-  std::thread ta([&] { a = run(); });
-  std::thread tb([&] { b = run(); });
-  ta.join();
-  tb.join();
-  for (const experiments::TrialRecord* r : {&a, &b}) {
-    ASSERT_EQ(r->estimates.size(), alone.estimates.size());
-    for (size_t i = 0; i < alone.estimates.size(); ++i) {
-      ASSERT_EQ(r->estimates[i].x.T_sb, alone.estimates[i].x.T_sb) << "frame " << i;
-      ASSERT_EQ(r->estimates[i].x.R_sb, alone.estimates[i].x.R_sb) << "frame " << i;
-      ASSERT_EQ(r->estimates[i].P, alone.estimates[i].P) << "frame " << i;
-    }
-  }
-}
-
-TEST(SwfTrials, GrossCorruptionsKeepGoingOrRecordADivergence) {
-  simulation::WorldOptions world_options;
-  world_options.trajectory.duration_s = 20.0;
-  const simulation::World world = simulation::MakeWorld(world_options);
-  simulation::TrialOptions attribution;
-  attribution.corruption.attribution = 0.4;
-  simulation::TrialOptions drift;
-  drift.corruption.drift_px = 0.5;
-  for (const auto& [options, name] :
-       {std::make_pair(attribution, "attribution 40 %"), std::make_pair(drift, "drift 0.5 px")}) {
-    const std::vector<TrialResult> results = RunTrials(world, options, 0.5, {0, 1});
-    for (const TrialResult& r : results) {
-      // Either every frame was processed, or the run stopped with a recorded reason.
-      if (r.metrics.diverged) {
-        EXPECT_FALSE(r.metrics.diverged_reason.empty()) << name;
-      } else {
-        EXPECT_EQ(r.frames, world.frames.size()) << name;
-      }
-      std::printf("%s: %s, ATE (se3) %.4f m, %lld gated out\n", name,
-                  r.metrics.diverged ? r.metrics.diverged_reason.c_str() : "kept going",
-                  r.metrics.ate_se3_rmse, r.metrics.gating_rejections);
-    }
-  }
 }
 
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
