@@ -55,7 +55,7 @@ class Swf::Impl {
     triangulation_.min_depth = options_.min_depth;
     triangulation_.max_depth = options_.max_depth;
     triangulation_.max_angular_error_rad =
-        std::max(1e-4, 5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx);
+        std::clamp(5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx, 1e-4, M_PI / 2);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
     window_ = std::make_unique<Window>(sensors_, loss_.get(), options_.max_landmarks);
@@ -446,16 +446,20 @@ Swf::Swf(const SensorModel& sensors, const SwfOptions& options)
 Swf::~Swf() = default;
 
 void Swf::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
+  order_.Start(x0.t_ns);
   impl_->Initialize(x0, P0);
 }
 
 void Swf::AddImu(const core::ImuSample& s) {
   const auto start = Clock::now();
+  order_.Imu(s.t_ns);
   impl_->AddImu(s);
   impl_->stats_.propagate_time_s += Seconds(start);
 }
 
-void Swf::AddFrame(const core::FeatureFrame& f) { impl_->AddFrame(f); }
+void Swf::AddFrame(const core::FeatureFrame& f) {
+  if (order_.Take(f.t_ns)) impl_->AddFrame(f);
+}
 
 core::NavEstimate Swf::Latest() const { return impl_->latest_; }
 
