@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "core/random.h"
 #include "tests/testing/numeric_jacobian.h"
@@ -200,6 +203,113 @@ TEST(So3, NearestRotationRestoresOrthonormality) {
   EXPECT_LT((fixed.transpose() * fixed - Mat3::Identity()).norm(), 1e-14);
   EXPECT_LT((fixed - R).norm(), 1e-5);
   EXPECT_NEAR(fixed.determinant(), 1.0, 1e-14);
+}
+
+/// Long double references for small angles: the defining power series of each function, summed
+/// to 30 terms (truncation ~ t^30 / 30!, nothing at t <= 1e-3), and the same series with every
+/// entry replaced by its absolute value, which bounds the size of the terms a double evaluation
+/// adds up (its rounding error is a few ulps of that, not of the possibly smaller result).
+using Mat3L = Eigen::Matrix<long double, 3, 3>;
+using Vec3L = Eigen::Matrix<long double, 3, 1>;
+
+Mat3L HatL(const Vec3L& w) {
+  Mat3L W;
+  W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return W;
+}
+
+/// sum_n Phi^n / (n + shift)!  (Exp: shift 0, Jl: 1, Gamma2: 2; Jr: Jl of -phi).
+Mat3L SeriesL(const Mat3L& Phi, int shift) {
+  Mat3L power = Mat3L::Identity(), sum = Mat3L::Zero();
+  long double factorial = 1;
+  for (int i = 2; i <= shift; ++i) factorial *= i;
+  for (int n = 0; n < 30; ++n) {
+    if (n > 0) factorial *= n + shift;
+    sum += power / factorial;
+    power = power * Phi;
+  }
+  return sum;
+}
+
+/// d/dphi of sum_n Phi^n a / (n + shift)!, column k = sum_n sum_m Phi^m E_k Phi^(n-1-m) a / .. !,
+/// E_k = Hat(e_k); with abs, the same sum of entrywise absolute values.
+Mat3L SeriesApplyDerivativeL(const Vec3L& phi, const Vec3L& a, int shift, bool abs) {
+  const Mat3L Phi = abs ? Mat3L(HatL(phi).cwiseAbs()) : HatL(phi);
+  const Vec3L av = abs ? Vec3L(a.cwiseAbs()) : a;
+  Mat3L D = Mat3L::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const Mat3L E = abs ? Mat3L(HatL(Vec3L::Unit(k)).cwiseAbs()) : HatL(Vec3L::Unit(k));
+    std::vector<Mat3L> powers = {Mat3L::Identity()};
+    for (int n = 1; n < 30; ++n) powers.push_back(powers.back() * Phi);
+    long double factorial = 1;
+    for (int i = 2; i <= shift + 1; ++i) factorial *= i;  // (1 + shift)!
+    for (int n = 1; n < 30; ++n) {
+      if (n > 1) factorial *= n + shift;
+      Vec3L term = Vec3L::Zero();
+      for (int m = 0; m < n; ++m) term += powers[m] * (E * (powers[n - 1 - m] * av));
+      D.col(k) += term / factorial;
+    }
+  }
+  return D;
+}
+
+/// Entry by entry |got - want| <= ulps * eps * magnitude.
+::testing::AssertionResult WithinUlps(const Mat3& got, const Mat3L& want, const Mat3L& magnitude,
+                                      double ulps) {
+  const long double eps = std::numeric_limits<double>::epsilon();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const long double err = std::abs(static_cast<long double>(got(i, j)) - want(i, j));
+      if (err > ulps * eps * magnitude(i, j)) {
+        return ::testing::AssertionFailure()
+               << "entry (" << i << ", " << j << "): " << got(i, j) << " vs "
+               << static_cast<double>(want(i, j)) << ", error "
+               << static_cast<double>(err / (eps * magnitude(i, j))) << " ulps of the terms";
+      }
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(So3, SmallAnglesMatchLongDoubleSeries) {
+  // Angles 1e-8 .. 1e-3 rad, across the switches of Log (|q.vec| < 1e-8, t < 2e-8), of Jr^-1
+  // (1e-2) and far below that of the coefficients (0.25). Each result must be within a few ulps
+  // (8; 32 for the applied derivatives, which sum ~10 products) of the magnitude of the terms it
+  // adds: e.g. an off-diagonal entry of Jr is -b Phi_ij + c (Phi^2)_ij ~ t / 2, whose t^2 part is
+  // a relative t / 3 of it, so coefficient errors show at double precision even at 1e-8 rad.
+  // Rules out: a closed form used at small angles (a series threshold set too low: (1 - cos t)
+  // / t^2 loses ~ eps / t^2, (t^2 + 2 cos t - 2) / (2 t^4) ~ eps / t^4, the derivative
+  // coefficients worse), a wrong series coefficient or sign, Log's small-angle branch without its
+  // factor 2 or with the wrong half-angle (n vs 2n), and Jr^-1's series with a wrong term.
+  const long double eps = std::numeric_limits<double>::epsilon();
+  const Vec3 axis = Vec3(0.3, -0.5, 0.81).normalized();
+  const Vec3 a(0.7, -1.2, 9.8);
+  for (double t : {1e-8, 1.5e-8, 3e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3}) {
+    const Vec3 phi = t * axis;
+    const Vec3L phi_l = phi.cast<long double>(), a_l = a.cast<long double>();
+    const Mat3L Phi = HatL(phi_l), Phi_abs = Phi.cwiseAbs();
+    SCOPED_TRACE(::testing::Message() << "angle " << t);
+    EXPECT_TRUE(WithinUlps(Exp(phi), SeriesL(Phi, 0), SeriesL(Phi_abs, 0), 8));
+    EXPECT_TRUE(WithinUlps(LeftJacobian(phi), SeriesL(Phi, 1), SeriesL(Phi_abs, 1), 8));
+    EXPECT_TRUE(WithinUlps(RightJacobian(phi), SeriesL(-Phi, 1), SeriesL(Phi_abs, 1), 8));
+    EXPECT_TRUE(WithinUlps(Gamma2(phi), SeriesL(Phi, 2), SeriesL(Phi_abs, 2), 8));
+    // Jr^-1 against the inverse of the long double Jr; its terms are those of I + Phi/2 + Phi^2/12.
+    const Mat3L Jr_inv = SeriesL(-Phi, 1).inverse();
+    EXPECT_TRUE(WithinUlps(RightJacobianInverse(phi), Jr_inv,
+                           Mat3L(Mat3L::Identity() + Phi_abs / 2 + Phi_abs * Phi_abs / 12), 8));
+    EXPECT_TRUE(WithinUlps(LeftJacobianApplyDerivative(phi, a),
+                           SeriesApplyDerivativeL(phi_l, a_l, 1, false),
+                           SeriesApplyDerivativeL(phi_l, a_l, 1, true), 32));
+    EXPECT_TRUE(WithinUlps(Gamma2ApplyDerivative(phi, a),
+                           SeriesApplyDerivativeL(phi_l, a_l, 2, false),
+                           SeriesApplyDerivativeL(phi_l, a_l, 2, true), 32));
+    // Log of the correctly rounded rotation: its off-diagonal entries carry phi to relative eps,
+    // so Log must return phi to a few ulps of t.
+    const Mat3 R = SeriesL(Phi, 0).cast<double>();
+    const Vec3 back = Log(R);
+    EXPECT_LE((back - phi).cwiseAbs().maxCoeff(), 8 * static_cast<double>(eps) * t)
+        << "Log " << back.transpose() << " vs " << phi.transpose();
+  }
 }
 
 }  // namespace

@@ -82,6 +82,77 @@ TEST(EkfPropagator, NoiseIsTheDiscretizedDensities) {
   EXPECT_TRUE(tr.Q.isApprox(tr.Q.transpose()));
 }
 
+TEST(EkfPropagator, FullNoiseCovarianceIsTheInputNoiseMappedThroughTheStep) {
+  // Derived without Phi: a white-noise sample n held over the tick is an error in the IMU input,
+  // so its effect on the state after the step is (d x' / d input) n, with d x' / d input taken
+  // numerically from the propagated state (error coordinates of ErrorOf). The simulator draws
+  // each sample's noise with variance density^2 / dt per axis, and the bias random walk over the
+  // tick has variance density^2 dt; biases are held during the tick. So
+  //   Q = J_g J_g^T s_g^2 / dt + J_a J_a^T s_a^2 / dt + diag(0, 0, 0, s_bg^2 dt, s_ba^2 dt).
+  // All four densities nonzero, a rotating body: every block of Q is checked, each 3x3 block
+  // relative to its own largest expected entry (blocks span 10 orders of magnitude).
+  // Tolerance: T = 0 keeps the rounding of the propagated state at ~eps |T'| ~ 1e-19; over the
+  // step h = 1e-4 that is ~1e-15 against entries >= ~1e-8 of J, and the truncation error
+  // ~ (h dt)^2 relative is negligible, so a right Q agrees to ~1e-8 block-relative; 1e-6 is used.
+  // Rules out: a missing or extra dt in either white-noise variance (a factor dt = 2.5e-3 or
+  // 1e-2 in the theta, T, V blocks and their cross terms), a missing or extra dt in either random
+  // walk (the bias blocks), swapped gyro/accel densities, white noise written into the bias
+  // blocks, and dropped cross blocks between theta, T and V.
+  core::RandomStream rng(3);
+  core::ImuNoiseDensities noise;
+  noise.gyroscope_noise_density = 2e-4;
+  noise.accelerometer_noise_density = 3e-3;
+  noise.gyroscope_random_walk = 4e-5;
+  noise.accelerometer_random_walk = 6e-4;
+  const Vec3 g(0, 0, -9.81);
+  for (double dt : {0.0025, 0.01}) {
+    core::NavState x0;
+    x0.R_sb = core::Exp(Vec3(rng.Normal(), rng.Normal(), rng.Normal()));
+    x0.V_sb = Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+    x0.b_g = 0.01 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+    x0.b_a = 0.1 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+    core::ImuSample s;
+    s.gyro = 2.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+    s.accel = Vec3(0, 0, 9.81) + 3.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+    core::NavState x1 = x0;
+    const ImuTransition tr = PropagateImu(&x1, s, dt, g, noise);
+    auto after = [&](const Vec3& d_gyro, const Vec3& d_accel) -> Eigen::VectorXd {
+      core::NavState x = x0;
+      core::ImuSample noisy = s;
+      noisy.gyro += d_gyro;
+      noisy.accel += d_accel;
+      PropagateImu(&x, noisy, dt, g, noise);
+      return ErrorOf(x1, x);
+    };
+    const Eigen::VectorXd z3 = Eigen::VectorXd::Zero(3);
+    const Eigen::MatrixXd J_g = NumericJacobian(
+        [&](const Eigen::VectorXd& d) { return after(Vec3(d), Vec3::Zero()); }, z3, 1e-4);
+    const Eigen::MatrixXd J_a = NumericJacobian(
+        [&](const Eigen::VectorXd& d) { return after(Vec3::Zero(), Vec3(d)); }, z3, 1e-4);
+    const double sg2 = noise.gyroscope_noise_density * noise.gyroscope_noise_density;
+    const double sa2 = noise.accelerometer_noise_density * noise.accelerometer_noise_density;
+    Mat15 expected = J_g * J_g.transpose() * (sg2 / dt) + J_a * J_a.transpose() * (sa2 / dt);
+    expected.block<3, 3>(core::kBg, core::kBg) +=
+        Mat3::Identity() * noise.gyroscope_random_walk * noise.gyroscope_random_walk * dt;
+    expected.block<3, 3>(core::kBa, core::kBa) +=
+        Mat3::Identity() * noise.accelerometer_random_walk * noise.accelerometer_random_walk * dt;
+    for (int i = 0; i < 15; i += 3) {
+      for (int j = 0; j < 15; j += 3) {
+        const Mat3 want = expected.block<3, 3>(i, j), got = tr.Q.block<3, 3>(i, j);
+        const double scale = want.cwiseAbs().maxCoeff();
+        if (scale == 0.0) {  // the bias blocks off the diagonal, the bias-nav cross blocks
+          EXPECT_EQ(got.cwiseAbs().maxCoeff(), 0.0) << "dt " << dt << " block " << i << "," << j;
+          continue;
+        }
+        EXPECT_LE((got - want).cwiseAbs().maxCoeff(), 1e-6 * scale)
+            << "dt " << dt << " block " << i << "," << j << "\nQ:\n"
+            << got << "\nexpected:\n"
+            << want;
+      }
+    }
+  }
+}
+
 struct MeasurementCase {
   Vec3 p;
   core::Pose g_sbr, g_sb, g_bc;

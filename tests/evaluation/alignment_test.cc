@@ -4,6 +4,8 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include "core/random.h"
 
@@ -130,6 +132,82 @@ TEST(AlignmentTest, NamesRoundTrip) {
   AlignmentMode unchanged = AlignmentMode::kSim3;
   EXPECT_FALSE(ParseAlignmentMode("SE3", &unchanged));
   EXPECT_EQ(unchanged, AlignmentMode::kSim3);
+}
+
+/// sum |X_ref,i - S X_est,i|^2, the cost Umeyama minimizes.
+double AlignmentCost(const Similarity& S, const std::vector<Vec3>& X_est,
+                     const std::vector<Vec3>& X_ref) {
+  double cost = 0.0;
+  for (size_t i = 0; i < X_est.size(); ++i) cost += (X_ref[i] - S * X_est[i]).squaredNorm();
+  return cost;
+}
+
+/// S with R <- R Exp(d), scale <- scale (1 + ds), and the translation re-optimized for them.
+Similarity Perturbed(const Similarity& S, const Vec3& d, double ds, const std::vector<Vec3>& X_est,
+                     const std::vector<Vec3>& X_ref) {
+  Similarity P = S;
+  P.R = S.R * core::Exp(d);
+  P.scale = S.scale * (1.0 + ds);
+  Vec3 mu_est = Vec3::Zero(), mu_ref = Vec3::Zero();
+  for (size_t i = 0; i < X_est.size(); ++i) {
+    mu_est += X_est[i] / X_est.size();
+    mu_ref += X_ref[i] / X_ref.size();
+  }
+  P.T = mu_ref - P.scale * (P.R * mu_est);
+  return P;
+}
+
+TEST(AlignmentTest, MirroredPointsGiveTheBestProperRotation) {
+  // X_ref is a reflection (z -> -z) of an anisotropic X_est, rotated, shifted and scaled by 1.7,
+  // plus noise: the best orthogonal map is a reflection. Umeyama must return a proper rotation
+  // (det +1) that is optimal among rotations: no small rotation (or, with scale, no small scale
+  // change) about the result lowers the cost. The singular values of C are distinct (spreads 3,
+  // 1.5, 0.4), so the optimum is strict and a rotation by 1e-3 rad raises the cost by
+  // ~ 1e-6 (d_i + d_j) n (seen: >= 1.7e-4), far above the rounding of the cost
+  // (~ n eps cost ~ 1e-12 for a cost ~ 3e2).
+  // Rules out: no reflection fix (det -1); flipping the sign of the largest or middle singular
+  // direction instead of the smallest (a proper rotation but a saddle of the cost); and the Sim(3)
+  // scale trace(D) / sigma2 instead of trace(D W) / sigma2 (not stationary in the scale).
+  core::RandomStream rng(17);
+  std::vector<Vec3> X_est, X_ref;
+  const Similarity S = Known(1.7);
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 x(3.0 * rng.Normal(), 1.5 * rng.Normal(), 0.4 * rng.Normal());
+    X_est.push_back(x);
+    X_ref.push_back(S * Vec3(x.x(), x.y(), -x.z()) +
+                    0.05 * Vec3(rng.Normal(), rng.Normal(), rng.Normal()));
+  }
+  for (bool with_scale : {false, true}) {
+    Similarity result;
+    ASSERT_TRUE(UmeyamaAlignment(X_est, X_ref, with_scale, &result));
+    EXPECT_NEAR(result.R.determinant(), 1.0, 1e-12) << "with_scale " << with_scale;
+    EXPECT_LT((result.R.transpose() * result.R - Mat3::Identity()).norm(), 1e-12);
+    const double cost = AlignmentCost(result, X_est, X_ref);
+    std::vector<Vec3> directions = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+    for (int k = 0; k < 20; ++k)
+      directions.push_back(Vec3(rng.Normal(), rng.Normal(), rng.Normal()).normalized());
+    double smallest_rise = std::numeric_limits<double>::infinity();
+    for (const Vec3& u : directions) {
+      for (double sign : {-1.0, 1.0}) {
+        const Similarity moved = Perturbed(result, 1e-3 * sign * u, 0.0, X_est, X_ref);
+        const double rise = AlignmentCost(moved, X_est, X_ref) - cost;
+        smallest_rise = std::min(smallest_rise, rise);
+        EXPECT_GT(rise, 0.0) << "with_scale " << with_scale << ": rotating by "
+                             << (1e-3 * sign * u).transpose() << " lowers the cost " << cost
+                             << " by " << -rise;
+      }
+    }
+    std::printf("with_scale %d: cost %.6g, smallest rise under a 1e-3 rad rotation %.3g\n",
+                with_scale, cost, smallest_rise);
+    if (with_scale) {
+      for (double ds : {-1e-3, 1e-3}) {
+        const double rise =
+            AlignmentCost(Perturbed(result, Vec3::Zero(), ds, X_est, X_ref), X_est, X_ref) - cost;
+        EXPECT_GT(rise, 0.0) << "scaling by 1 + " << ds << " lowers the cost " << cost << " by "
+                             << -rise;
+      }
+    }
+  }
 }
 
 }  // namespace

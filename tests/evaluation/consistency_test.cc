@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 
 #include "core/random.h"
@@ -187,6 +188,71 @@ TEST(ConsistencyTest, MergeEqualsTheUnsplitSum) {
   EXPECT_EQ(nees_a.count, nees_all.count);
   EXPECT_EQ(nees_a.Average(0).pose, 5.0);
   EXPECT_EQ(nees_a.Average(1).state, 8.0);  // the NaN trial is skipped
+}
+
+TEST(ConsistencyTest, MahalanobisOfACorrelatedBadlyScaledCovarianceIsTheClosedForm) {
+  // P = D C D with standard deviations 1e-3, 1, 1e2 and correlations 0.95, -0.9, -0.8: every
+  // term of e^T P^-1 e matters. The reference is the explicit inverse adj(P) / det(P) in long
+  // double, independent of any factorization. The Cholesky route is backward stable: its
+  // relative error is ~ n eps cond(C) ~ 1e-13 here (scaling by D does not enter), so 1e-10.
+  // Rules out: solving with L^T (matrixU) instead of L, which gives e^T (L^T L)^-1 e; using the
+  // diagonal of P only (sum e_i^2 / P_ii); dropping an off-diagonal term of P or of the solve;
+  // and returning |L^-1 e| unsquared. Each differs from the closed form by more than 10 %.
+  const Eigen::Vector3d sd(1e-3, 1.0, 1e2);
+  Eigen::Matrix3d C;
+  C << 1.0, 0.95, -0.9, 0.95, 1.0, -0.8, -0.9, -0.8, 1.0;
+  const Eigen::Matrix3d P = sd.asDiagonal() * C * sd.asDiagonal();
+  const Eigen::Vector3d e(2e-3, -0.5, 30.0);
+  using Ld = long double;
+  auto p = [&](int i, int j) { return static_cast<Ld>(P(i, j)); };
+  auto cofactor = [&](int i, int j) {  // of entry (i, j); P is symmetric
+    const int r0 = (i + 1) % 3, r1 = (i + 2) % 3, c0 = (j + 1) % 3, c1 = (j + 2) % 3;
+    return p(r0, c0) * p(r1, c1) - p(r0, c1) * p(r1, c0);
+  };
+  const Ld det = p(0, 0) * cofactor(0, 0) + p(0, 1) * cofactor(0, 1) + p(0, 2) * cofactor(0, 2);
+  Ld quadratic = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) quadratic += static_cast<Ld>(e(i)) * cofactor(j, i) * e(j);
+  }
+  const double expected = static_cast<double>(quadratic / det);
+  EXPECT_NEAR(MahalanobisSquared(e, P), expected, 1e-10 * expected);
+  // The wrong variants really are far (so the test tells them apart).
+  const Eigen::LLT<Eigen::Matrix3d> llt(P);
+  EXPECT_GT(std::abs(llt.matrixU().solve(e).squaredNorm() - expected), 0.1 * expected);
+  EXPECT_GT(std::abs((e.array().square() / P.diagonal().array()).sum() - expected), 0.1 * expected);
+}
+
+TEST(ConsistencyTest, NeesBlocksAreTheFullQuadraticFormsOfThePoseAndStateBlocks) {
+  // A strongly correlated 15x15 covariance whose scales span 1e-4 .. 1 (rad, m, m/s, biases):
+  // NEES_pose and NEES_state against a full-pivot LU solve of the 6x6 and 9x9 blocks.
+  // Rules out: the wrong blocks (e.g. P[3:9] or including the biases), a diagonal-only or
+  // dropped-correlation solve, and swapping the pose and state values. The LU and Cholesky
+  // routes agree to ~ n eps cond ~ 1e-11 relative here; 1e-9 is used.
+  core::RandomStream rng(21);
+  Eigen::Matrix<double, 15, 15> A;
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 15; ++j) A(i, j) = rng.Normal();
+  }
+  Eigen::Matrix<double, 15, 1> sd;
+  for (int i = 0; i < 15; ++i) sd(i) = std::pow(10.0, -4.0 + 4.0 * i / 14.0);
+  const Eigen::Matrix<double, 15, 15> C =
+      0.05 * Eigen::Matrix<double, 15, 15>::Identity() + A * A.transpose() / 15.0;
+  core::NavEstimate estimate;
+  estimate.P = sd.asDiagonal() * C * sd.asDiagonal();
+  Vec9 e;
+  for (int i = 0; i < 9; ++i) e(i) = sd(i) * rng.Normal();
+  core::NavState truth;
+  MakePair(e, &truth, &estimate.x);
+  const Vec9 e_used = StateError(truth, estimate.x);  // e to rounding
+  const Eigen::Matrix<double, 6, 6> P6 = estimate.P.topLeftCorner<6, 6>();
+  const Mat9 P9 = estimate.P.topLeftCorner<9, 9>();
+  const double pose = e_used.head<6>().dot(P6.fullPivLu().solve(e_used.head<6>()));
+  const double state = e_used.dot(P9.fullPivLu().solve(e_used));
+  const Nees nees = ComputeNees(truth, estimate);
+  EXPECT_NEAR(nees.pose, pose, 1e-9 * pose);
+  EXPECT_NEAR(nees.state, state, 1e-9 * state);
+  const double diagonal_only = (e_used.array().square() / P9.diagonal().array()).sum();
+  EXPECT_GT(std::abs(diagonal_only - state), 0.1 * state);
 }
 
 }  // namespace

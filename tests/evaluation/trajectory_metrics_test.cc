@@ -255,5 +255,60 @@ TEST(TrajectoryMetricsTest, BadInputThrows) {
   EXPECT_TRUE(std::isnan(r.rpe.translation.rmse));
 }
 
+/// Poses on the x axis at the given positions (identity rotations), one per second.
+std::vector<Pose> OnTheXAxis(const std::vector<double>& x) {
+  std::vector<Pose> poses(x.size());
+  for (size_t k = 0; k < x.size(); ++k) poses[k].T = Vec3(x[k], 0.0, 0.0);
+  return poses;
+}
+
+TEST(TrajectoryMetricsTest, RpePathLengthIsMeasuredOnTheTrajectoryItIsAskedFor) {
+  // The reference moves 0.5 m per frame, the unaligned estimate 1 m, the aligned estimate (what
+  // ComputeRpe is given, here the estimate scaled by 2) 2 m. With d = 2 m the pairs are (i, i + 1)
+  // measured on the aligned estimate (the default, as evo) and (i, i + 4) on the reference.
+  // Rules out: measuring on the reference by default or on the estimate with
+  // pairs_from_reference (the flag ignored or inverted), and measuring on the unaligned
+  // estimate (matched.estimate, pairs (i, i + 2)).
+  MatchedTrajectories matched;
+  std::vector<double> ref_x, est_x, aligned_x;
+  for (int k = 0; k < 12; ++k) {
+    matched.t_s.push_back(k);
+    ref_x.push_back(0.5 * k);
+    est_x.push_back(1.0 * k);
+    aligned_x.push_back(2.0 * k);
+  }
+  matched.reference = OnTheXAxis(ref_x);
+  matched.estimate = OnTheXAxis(est_x);
+  const std::vector<Pose> aligned = OnTheXAxis(aligned_x);
+  RpeOptions options;
+  options.unit = DeltaUnit::kMeters;
+  options.delta = 2.0;
+  for (bool from_reference : {false, true}) {
+    options.pairs_from_reference = from_reference;
+    const size_t step = from_reference ? 4 : 1;
+    std::vector<std::pair<size_t, size_t>> expected;
+    for (size_t i = 0; i + step < 12; ++i) expected.emplace_back(i, i + step);
+    EXPECT_EQ(ComputeRpe(matched, aligned, options).pairs, expected)
+        << "pairs_from_reference " << from_reference;
+  }
+}
+
+TEST(TrajectoryMetricsTest, RpeTiesOnRepeatedPosesPickTheFirstIndex) {
+  // Positions 0, 1, 1, 1, 2, 3, 3 m (the body stands still at frames 1..3 and 5..6), d = 1 m:
+  // L(0, j) = 0, 1, 1, 1, 2, 3, 3 ties at j = 1, 2, 3; evo's search refines to the left when the
+  // left neighbour is as good, so the pair is the first index reaching the length: (0, 1). From
+  // 1, 2 or 3 the length first reaches 1 m at j = 4; from 4 at j = 5; from 5 and 6 the path never
+  // grows, so they have no pair.
+  // Rules out: a strict comparison with the left neighbour (picks (0, 2), the middle of the
+  // tie) and moving right on ties (<= with the right neighbour: loses the pair of frame 0).
+  const std::vector<Pose> poses = OnTheXAxis({0, 1, 1, 1, 2, 3, 3});
+  const std::vector<double> t_s = {0, 1, 2, 3, 4, 5, 6};
+  RpeOptions options;
+  options.unit = DeltaUnit::kMeters;
+  options.delta = 1.0;
+  const std::vector<std::pair<size_t, size_t>> expected = {{0, 1}, {1, 4}, {2, 4}, {3, 4}, {4, 5}};
+  EXPECT_EQ(RpePairs(t_s, poses, options), expected);
+}
+
 }  // namespace
 }  // namespace viomc::evaluation

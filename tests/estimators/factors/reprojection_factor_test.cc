@@ -71,5 +71,42 @@ TEST(ReprojectionFactor, MatchesTheWorldPointProjection) {
   EXPECT_NEAR(r[1], 0.0, 1e-9);
 }
 
+TEST(ReprojectionFactor, ResidualIsThePixelErrorOverSigma) {
+  // A sighting off by a known pixel offset delta from the exact projection, at sigma != 1:
+  // r = (pi(h) - uv) / sigma = -delta / sigma (the header's convention: predicted minus
+  // measured). With the pose and landmark as in MatchesTheWorldPointProjection (residual 1e-9
+  // there at zero offset), the only error is rounding, far below the 1e-9 px used.
+  // Rules out weighting by 1/sigma^2 (information instead of square-root information) or by
+  // 1/sqrt(sigma): both agree with 1/sigma only at sigma = 1, where every other test runs; the
+  // two sigmas 0.4 and 2.5 differ from 1 by a factor >= 1.58 in either direction.
+  const core::PinholeCamera camera;
+  core::Pose g_bc;
+  g_bc.R = core::Exp(Vec3(-M_PI / 2, 0, 0));
+  g_bc.T = Vec3(0.02, -0.01, 0.03);
+  double pose_a[7], pose_i[7];
+  SetPose(core::Exp(Vec3(0.1, 0.2, 0.3)), Vec3(1, 2, 3), pose_a);
+  SetPose(core::Exp(Vec3(0.15, 0.1, 0.35)), Vec3(1.3, 2.1, 2.9), pose_i);
+  double landmark[3] = {0.1, -0.05, 0.2};
+  const core::Pose g_sci = GetPose(pose_i) * g_bc;
+  const Vec3 X_s = GetPose(pose_a) * g_bc * (Vec3(landmark[0], landmark[1], 1.0) / landmark[2]);
+  const core::Vec2 predicted = camera.Project(g_sci.Inverse() * X_s);
+  const core::Vec2 delta(3.0, -2.0);
+  const core::Vec2 anchor_predicted(camera.fx * landmark[0] + camera.cx,
+                                    camera.fy * landmark[1] + camera.cy);
+  for (double sigma : {0.4, 2.5}) {
+    const ReprojectionFactor factor(predicted + delta, sigma, &camera, g_bc);
+    const double* params[3] = {pose_a, pose_i, landmark};
+    double r[2];
+    ASSERT_TRUE(factor.Evaluate(params, r, nullptr));
+    EXPECT_NEAR(r[0], -delta.x() / sigma, 1e-9) << "sigma " << sigma;
+    EXPECT_NEAR(r[1], -delta.y() / sigma, 1e-9) << "sigma " << sigma;
+    const AnchorReprojectionFactor anchor(anchor_predicted + delta, sigma, &camera);
+    const double* anchor_params[1] = {landmark};
+    ASSERT_TRUE(anchor.Evaluate(anchor_params, r, nullptr));
+    EXPECT_NEAR(r[0], -delta.x() / sigma, 1e-12) << "sigma " << sigma;
+    EXPECT_NEAR(r[1], -delta.y() / sigma, 1e-12) << "sigma " << sigma;
+  }
+}
+
 }  // namespace
 }  // namespace viomc::estimators::factors
