@@ -2,29 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/testing/rk4.h"
+
 namespace viomc::core {
 namespace {
 
-/// Classical RK4 on R' = R Hat(w), V' = R a + gravity_s, T' = V with n substeps: an integrator
-/// independent of the closed form, with global error O((dt/n)^4).
-Kinematics Rk4(Kinematics x, const Vec3& w, const Vec3& a, double dt, const Vec3& g, int n) {
-  const double h = dt / n;
-  struct D {
-    Mat3 R;
-    Vec3 V, T;
-  };
-  auto deriv = [&](const Mat3& R, const Vec3& V) { return D{R * Hat(w), R * a + g, V}; };
-  for (int i = 0; i < n; ++i) {
-    const D k1 = deriv(x.R_sb, x.V_sb);
-    const D k2 = deriv(x.R_sb + 0.5 * h * k1.R, x.V_sb + 0.5 * h * k1.V);
-    const D k3 = deriv(x.R_sb + 0.5 * h * k2.R, x.V_sb + 0.5 * h * k2.V);
-    const D k4 = deriv(x.R_sb + h * k3.R, x.V_sb + h * k3.V);
-    x.R_sb += h / 6 * (k1.R + 2 * k2.R + 2 * k3.R + k4.R);
-    x.V_sb += h / 6 * (k1.V + 2 * k2.V + 2 * k3.V + k4.V);
-    x.T_sb += h / 6 * (k1.T + 2 * k2.T + 2 * k3.T + k4.T);
-  }
-  return x;
-}
+using testing::Rk4;
 
 TEST(IntegrateImuStep, MatchesFineRungeKutta) {
   const Vec3 g(0, 0, -9.81);

@@ -16,3 +16,6 @@ viomc_add_test(viomc_marginalization_test SOURCES factors/marginalization_test.c
 viomc_add_test(viomc_swf_trial_test SOURCES swf_trial_test.cc LIBS viomc_experiments)
 target_compile_definitions(viomc_swf_trial_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_swf_trial_test viomc)
+# The noise-free EKF against a truth integrated by RK4, not by the integrator both share.
+viomc_add_test(viomc_independent_truth_test SOURCES independent_truth_test.cc
+               LIBS viomc_experiments)

@@ -6,6 +6,7 @@
 
 #include "core/imu_integration.h"
 #include "core/time.h"
+#include "tests/testing/rk4.h"
 
 namespace viomc::simulation {
 namespace {
@@ -91,30 +92,6 @@ TEST(Trajectory, RotationFollowsTheSpatialAngularVelocity) {
   }
 }
 
-/// RK4 of R' = R Hat(w), V' = R a + g, T' = V with the tick's body inputs held: an integrator that
-/// shares nothing with core::IntegrateImuStep.
-core::Kinematics Rk4Tick(core::Kinematics x, const Vec3& w, const Vec3& a, const Vec3& g, double dt,
-                         int substeps) {
-  const double h = dt / substeps;
-  for (int i = 0; i < substeps; ++i) {
-    auto dR = [&](const Mat3& R) { return Mat3(R * core::Hat(w)); };
-    auto dV = [&](const Mat3& R) { return Vec3(R * a + g); };
-    const Mat3 R1 = x.R_sb, k1R = dR(R1);
-    const Vec3 k1V = dV(R1), k1T = x.V_sb;
-    const Mat3 R2 = x.R_sb + 0.5 * h * k1R, k2R = dR(R2);
-    const Vec3 k2V = dV(R2), k2T = x.V_sb + 0.5 * h * k1V;
-    const Mat3 R3 = x.R_sb + 0.5 * h * k2R, k3R = dR(R3);
-    const Vec3 k3V = dV(R3), k3T = x.V_sb + 0.5 * h * k2V;
-    const Mat3 R4 = x.R_sb + h * k3R, k4R = dR(R4);
-    const Vec3 k4V = dV(R4), k4T = x.V_sb + h * k3V;
-    x.R_sb += h / 6 * (k1R + 2 * k2R + 2 * k3R + k4R);
-    x.V_sb += h / 6 * (k1V + 2 * k2V + 2 * k3V + k4V);
-    x.T_sb += h / 6 * (k1T + 2 * k2T + 2 * k3T + k4T);
-  }
-  x.R_sb = core::NearestRotation(x.R_sb);
-  return x;
-}
-
 TEST(Trajectory, NoiseFreeImuIntegratesToTheGroundTruth) {
   // Integrate the true IMU of the whole 80 s from the true initial state with an independent RK4
   // (2 substeps per tick) and compare with the ground truth at every tick.
@@ -129,7 +106,8 @@ TEST(Trajectory, NoiseFreeImuIntegratesToTheGroundTruth) {
   core::Kinematics x{t[0].R_sb, t[0].T_sb, t[0].V_sb};
   double max_pos = 0, max_vel = 0, max_rot = 0;
   for (size_t k = 0; k + 1 < t.size(); ++k) {
-    x = Rk4Tick(x, t[k].gyro_b, t[k].accel_b, g, dt, 2);
+    x = testing::Rk4(x, t[k].gyro_b, t[k].accel_b, dt, g, 2);
+    x.R_sb = core::NearestRotation(x.R_sb);
     max_pos = std::max(max_pos, (x.T_sb - t[k + 1].T_sb).norm());
     max_vel = std::max(max_vel, (x.V_sb - t[k + 1].V_sb).norm());
     max_rot = std::max(max_rot, core::Log(x.R_sb.transpose() * t[k + 1].R_sb).norm());
