@@ -35,19 +35,25 @@ core::NavState Perturbed(core::NavState x, const Eigen::VectorXd& d) {
   return x;
 }
 
+/// A random state and IMU sample: generic attitude, position and velocity, small biases, a fast
+/// turn (~2 rad/s per axis) and a specific force near gravity.
+void RandomStateAndSample(core::RandomStream* rng, core::NavState* x, core::ImuSample* s) {
+  x->R_sb = core::Exp(Vec3(rng->Normal(), rng->Normal(), rng->Normal()));
+  x->T_sb = Vec3(rng->Normal(), rng->Normal(), rng->Normal());
+  x->V_sb = Vec3(rng->Normal(), rng->Normal(), rng->Normal());
+  x->b_g = 0.01 * Vec3(rng->Normal(), rng->Normal(), rng->Normal());
+  x->b_a = 0.1 * Vec3(rng->Normal(), rng->Normal(), rng->Normal());
+  s->gyro = 2.0 * Vec3(rng->Normal(), rng->Normal(), rng->Normal());
+  s->accel = Vec3(0, 0, 9.81) + 3.0 * Vec3(rng->Normal(), rng->Normal(), rng->Normal());
+}
+
 TEST(EkfPropagator, TransitionMatchesNumericJacobianOfTheIntegrator) {
   core::RandomStream rng(1);
   for (double dt : {0.0025, 0.05}) {
     for (int trial = 0; trial < 5; ++trial) {
       core::NavState x0;
-      x0.R_sb = core::Exp(Vec3(rng.Normal(), rng.Normal(), rng.Normal()));
-      x0.T_sb = Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-      x0.V_sb = Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-      x0.b_g = 0.01 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-      x0.b_a = 0.1 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
       core::ImuSample s;
-      s.gyro = 2.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-      s.accel = Vec3(0, 0, 9.81) + 3.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+      RandomStateAndSample(&rng, &x0, &s);
       const Vec3 g(0, 0, -9.81);
       core::NavState x1 = x0;
       const ImuTransition tr = PropagateImu(&x1, s, dt, g, core::ImuNoiseDensities{});
@@ -99,21 +105,14 @@ TEST(EkfPropagator, FullNoiseCovarianceIsTheInputNoiseMappedThroughTheStep) {
   // walk (the bias blocks), swapped gyro/accel densities, white noise written into the bias
   // blocks, and dropped cross blocks between theta, T and V.
   core::RandomStream rng(3);
-  core::ImuNoiseDensities noise;
-  noise.gyroscope_noise_density = 2e-4;
-  noise.accelerometer_noise_density = 3e-3;
-  noise.gyroscope_random_walk = 4e-5;
-  noise.accelerometer_random_walk = 6e-4;
+  // Densities in the struct's order: accelerometer and gyroscope white noise, then their walks.
+  const core::ImuNoiseDensities noise{3e-3, 2e-4, 6e-4, 4e-5};
   const Vec3 g(0, 0, -9.81);
   for (double dt : {0.0025, 0.01}) {
     core::NavState x0;
-    x0.R_sb = core::Exp(Vec3(rng.Normal(), rng.Normal(), rng.Normal()));
-    x0.V_sb = Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-    x0.b_g = 0.01 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-    x0.b_a = 0.1 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
     core::ImuSample s;
-    s.gyro = 2.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
-    s.accel = Vec3(0, 0, 9.81) + 3.0 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+    RandomStateAndSample(&rng, &x0, &s);
+    x0.T_sb.setZero();  // keeps the rounding of T' small (see above)
     core::NavState x1 = x0;
     const ImuTransition tr = PropagateImu(&x1, s, dt, g, noise);
     auto after = [&](const Vec3& d_gyro, const Vec3& d_accel) -> Eigen::VectorXd {

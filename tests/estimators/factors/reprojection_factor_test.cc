@@ -49,22 +49,30 @@ TEST(ReprojectionFactor, BothFactorsPassTheGradientChecker) {
   EXPECT_TRUE(GradientsAgree(anchor, {nullptr}, {landmark}, 1e-6));
 }
 
+/// Two nearby views of one landmark (pose blocks, extrinsics) and its exact projection in view i.
+struct TwoViews {
+  core::Pose g_bc{core::Exp(Vec3(-M_PI / 2, 0, 0)), Vec3(0.02, -0.01, 0.03)};
+  double pose_a[7], pose_i[7];
+  double landmark[3] = {0.1, -0.05, 0.2};
+
+  TwoViews() {
+    SetPose(core::Exp(Vec3(0.1, 0.2, 0.3)), Vec3(1, 2, 3), pose_a);
+    SetPose(core::Exp(Vec3(0.15, 0.1, 0.35)), Vec3(1.3, 2.1, 2.9), pose_i);
+  }
+  /// pi of X_s = g_sa (alpha, beta, 1) / rho seen from camera i.
+  core::Vec2 Projected(const core::PinholeCamera& camera) const {
+    const core::Pose g_sca = GetPose(pose_a) * g_bc, g_sci = GetPose(pose_i) * g_bc;
+    const Vec3 X_s = g_sca * (Vec3(landmark[0], landmark[1], 1.0) / landmark[2]);
+    return camera.Project(g_sci.Inverse() * X_s);
+  }
+};
+
 TEST(ReprojectionFactor, MatchesTheWorldPointProjection) {
   // The scaled form of the factor equals projecting X_s = g_sa (alpha, beta, 1) / rho.
-  core::RandomStream rng(8);
   const core::PinholeCamera camera;
-  core::Pose g_bc;
-  g_bc.R = core::Exp(Vec3(-M_PI / 2, 0, 0));
-  g_bc.T = Vec3(0.02, -0.01, 0.03);
-  double pose_a[7], pose_i[7];
-  SetPose(core::Exp(Vec3(0.1, 0.2, 0.3)), Vec3(1, 2, 3), pose_a);
-  SetPose(core::Exp(Vec3(0.15, 0.1, 0.35)), Vec3(1.3, 2.1, 2.9), pose_i);
-  double landmark[3] = {0.1, -0.05, 0.2};
-  const core::Pose g_sca = GetPose(pose_a) * g_bc, g_sci = GetPose(pose_i) * g_bc;
-  const Vec3 X_s = g_sca * (Vec3(landmark[0], landmark[1], 1.0) / landmark[2]);
-  const core::Vec2 uv = camera.Project(g_sci.Inverse() * X_s);
-  const ReprojectionFactor factor(uv, 1.0, &camera, g_bc);
-  const double* params[3] = {pose_a, pose_i, landmark};
+  const TwoViews v;
+  const ReprojectionFactor factor(v.Projected(camera), 1.0, &camera, v.g_bc);
+  const double* params[3] = {v.pose_a, v.pose_i, v.landmark};
   double r[2];
   ASSERT_TRUE(factor.Evaluate(params, r, nullptr));
   EXPECT_NEAR(r[0], 0.0, 1e-9);
@@ -80,28 +88,20 @@ TEST(ReprojectionFactor, ResidualIsThePixelErrorOverSigma) {
   // 1/sqrt(sigma): both agree with 1/sigma only at sigma = 1, where every other test runs; the
   // two sigmas 0.4 and 2.5 differ from 1 by a factor >= 1.58 in either direction.
   const core::PinholeCamera camera;
-  core::Pose g_bc;
-  g_bc.R = core::Exp(Vec3(-M_PI / 2, 0, 0));
-  g_bc.T = Vec3(0.02, -0.01, 0.03);
-  double pose_a[7], pose_i[7];
-  SetPose(core::Exp(Vec3(0.1, 0.2, 0.3)), Vec3(1, 2, 3), pose_a);
-  SetPose(core::Exp(Vec3(0.15, 0.1, 0.35)), Vec3(1.3, 2.1, 2.9), pose_i);
-  double landmark[3] = {0.1, -0.05, 0.2};
-  const core::Pose g_sci = GetPose(pose_i) * g_bc;
-  const Vec3 X_s = GetPose(pose_a) * g_bc * (Vec3(landmark[0], landmark[1], 1.0) / landmark[2]);
-  const core::Vec2 predicted = camera.Project(g_sci.Inverse() * X_s);
+  const TwoViews v;
+  const core::Vec2 predicted = v.Projected(camera);
   const core::Vec2 delta(3.0, -2.0);
-  const core::Vec2 anchor_predicted(camera.fx * landmark[0] + camera.cx,
-                                    camera.fy * landmark[1] + camera.cy);
+  const core::Vec2 anchor_predicted(camera.fx * v.landmark[0] + camera.cx,
+                                    camera.fy * v.landmark[1] + camera.cy);
   for (double sigma : {0.4, 2.5}) {
-    const ReprojectionFactor factor(predicted + delta, sigma, &camera, g_bc);
-    const double* params[3] = {pose_a, pose_i, landmark};
+    const ReprojectionFactor factor(predicted + delta, sigma, &camera, v.g_bc);
+    const double* params[3] = {v.pose_a, v.pose_i, v.landmark};
     double r[2];
     ASSERT_TRUE(factor.Evaluate(params, r, nullptr));
     EXPECT_NEAR(r[0], -delta.x() / sigma, 1e-9) << "sigma " << sigma;
     EXPECT_NEAR(r[1], -delta.y() / sigma, 1e-9) << "sigma " << sigma;
     const AnchorReprojectionFactor anchor(anchor_predicted + delta, sigma, &camera);
-    const double* anchor_params[1] = {landmark};
+    const double* anchor_params[1] = {v.landmark};
     ASSERT_TRUE(anchor.Evaluate(anchor_params, r, nullptr));
     EXPECT_NEAR(r[0], -delta.x() / sigma, 1e-12) << "sigma " << sigma;
     EXPECT_NEAR(r[1], -delta.y() / sigma, 1e-12) << "sigma " << sigma;
