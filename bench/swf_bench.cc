@@ -36,7 +36,7 @@ void BM_Preintegrate(benchmark::State& state) {
   const simulation::TrialData& trial = DefaultTrial();
   // The steps of the 16 samples of one frame interval, as the smoother integrates them.
   const std::vector<estimators::factors::ImuStep> steps =
-      estimators::factors::StepsBetween(trial.imu.samples, 0, 16 * core::kImuPeriodNs);
+      estimators::factors::StepsBetween(trial.imu.samples, 0, core::kFramePeriodNs);
   const estimators::SensorModel sensors = Sensors();
   for (auto _ : state) {
     estimators::factors::ImuPreintegration p(core::Vec3::Zero(), core::Vec3::Zero(), sensors.imu);
