@@ -40,6 +40,16 @@ void ThrowIfInvalid(const TriangulationOptions& options) {
 
 }  // namespace
 
+TriangulationOptions EstimatorTriangulationOptions(double min_parallax_deg, double min_depth,
+                                                   double max_depth, double sigma_px, double fx) {
+  TriangulationOptions options;
+  options.min_parallax_rad = min_parallax_deg * M_PI / 180.0;
+  options.min_depth = min_depth;
+  options.max_depth = max_depth;
+  options.max_angular_error_rad = std::clamp(5.0 * sigma_px / fx, 1e-4, M_PI / 2);
+  return options;
+}
+
 bool TriangulationOptions::IsValid(std::string* why) const {
   if (!core::CheckRange("min_parallax_rad", min_parallax_rad, 0.0, kPi, why)) return false;
   if (min_parallax_rad >= kPi) {

@@ -1,5 +1,5 @@
-/// Feature triangulation shared by the estimators (docs/design.md section 5): the two-view method that
-/// minimizes angular error, after S. H. Lee and J. Civera, "Closed-form optimal two-view
+/// Feature triangulation shared by the estimators (docs/design.md section 5): the two-view method
+/// that minimizes angular error, after S. H. Lee and J. Civera, "Closed-form optimal two-view
 /// triangulation based on angular errors", ICCV 2019, and a multi-view Gauss-Newton refinement
 /// of an anchored inverse-depth point on pixel reprojection error.
 ///
@@ -23,10 +23,10 @@
 ///   l_0 = (T_01 x b') . w / |w|^2,   l_1 = (T_01 x a') . w / |w|^2,
 /// and X_0 is the mean of the two (coincident, up to rounding) ray points.
 ///
-/// Why L2 rather than L-infinity: the pixel noise of the simulation (docs/design.md section 4) is i.i.d.
-/// Gaussian in both views, and for small angles the sum of squared sines is the sum of squared
-/// angular errors, so the L2 solution is the (approximate) maximum-likelihood two-view point,
-/// consistent with the least-squares refinement below and with the smoother's reprojection
+/// Why L2 rather than L-infinity: the pixel noise of the simulation (docs/design.md section 4) is
+/// i.i.d. Gaussian in both views, and for small angles the sum of squared sines is the sum of
+/// squared angular errors, so the L2 solution is the (approximate) maximum-likelihood two-view
+/// point, consistent with the least-squares refinement below and with the smoother's reprojection
 /// residuals. L-infinity (equal correction in both views) is cheaper but not the ML choice.
 ///
 /// Checks (the paper's post-triangulation tests, thresholds as options): cheirality, both ray
@@ -77,6 +77,12 @@ struct TriangulationOptions {
   /// True when every field is usable; otherwise says why, naming the field.
   bool IsValid(std::string* why) const;
 };
+
+/// The thresholds an estimator uses: its parallax (deg) and depth options, and corrections of
+/// at most ~5 pixel sigmas (larger ones are outliers or misattributions), clamped to
+/// [1e-4, pi/2] rad so that any valid assumed sigma gives valid options.
+TriangulationOptions EstimatorTriangulationOptions(double min_parallax_deg, double min_depth,
+                                                   double max_depth, double sigma_px, double fx);
 
 /// The result of TriangulateTwoView. When ok is false, reason says which check failed and the
 /// geometric fields hold what was computed up to that check (zeros before it).

@@ -35,12 +35,8 @@ Vec3 PointOfLogDepth(const Vec3& p, Mat3* d_X_c_d_p) {
 FeatureInitializer::FeatureInitializer(const EkfOptions& options, const core::PinholeCamera& camera,
                                        double sigma_px)
     : options_(options), camera_(camera), sigma_px_(sigma_px) {
-  triangulation_.min_parallax_rad = options.min_parallax_deg * M_PI / 180.0;
-  triangulation_.min_depth = options.min_depth;
-  triangulation_.max_depth = options.max_depth;
-  // Corrections larger than ~5 pixel sigmas (at most a right angle) are outliers or
-  // misattributions.
-  triangulation_.max_angular_error_rad = std::clamp(5.0 * sigma_px / camera.fx, 1e-4, M_PI / 2);
+  triangulation_ = EstimatorTriangulationOptions(options.min_parallax_deg, options.min_depth,
+                                                 options.max_depth, sigma_px, camera.fx);
 }
 
 void FeatureInitializer::AddFrame(int64_t frame, const core::Pose& g_sc,

@@ -51,11 +51,9 @@ class Swf::Impl {
     } else if (options_.loss == Loss::kCauchy) {
       loss_ = std::make_unique<ceres::CauchyLoss>(options_.loss_scale);
     }
-    triangulation_.min_parallax_rad = options_.min_parallax_deg * M_PI / 180.0;
-    triangulation_.min_depth = options_.min_depth;
-    triangulation_.max_depth = options_.max_depth;
-    triangulation_.max_angular_error_rad =
-        std::clamp(5.0 * sensors_.assumed_sigma_px / sensors_.camera.fx, 1e-4, M_PI / 2);
+    triangulation_ = EstimatorTriangulationOptions(options_.min_parallax_deg, options_.min_depth,
+                                                   options_.max_depth, sensors_.assumed_sigma_px,
+                                                   sensors_.camera.fx);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
     window_ = std::make_unique<Window>(sensors_, loss_.get(), options_.max_landmarks);
