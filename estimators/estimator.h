@@ -1,5 +1,6 @@
 /// The one interface every estimator implements, and the factory that makes them by name
-/// (docs/design.md section 5). Estimators see only core types: what a real sensor stack would give them.
+/// (docs/design.md section 5). Estimators see only core types: what a real sensor stack would give
+/// them.
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,6 @@
 /// Monte-Carlo sweeps: every trial of every setting of a preset for every selected estimator,
-/// reproducible whatever the thread count, shard split or resume point (docs/design.md sections 8, 10).
+/// reproducible whatever the thread count, shard split or resume point (docs/design.md sections 8,
+/// 10).
 ///
 /// Work is split into units, one per (setting, trial): a unit simulates the trial's IMU and
 /// corrupted tracks once and feeds the same data to each estimator in turn, so comparisons

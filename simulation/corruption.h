@@ -1,5 +1,5 @@
-/// The three corruptions of the feature tracks (docs/design.md section 4), each its own component and
-/// its own random stream, so enabling one never shifts the draws of another.
+/// The three corruptions of the feature tracks (docs/design.md section 4), each its own component
+/// and its own random stream, so enabling one never shifts the draws of another.
 #pragma once
 
 #include <cstdint>

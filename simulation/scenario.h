@@ -1,5 +1,6 @@
 /// A whole simulated scenario: the world shared by every trial of a sweep, and the sensor data of
-/// one trial (docs/design.md section 3: trials differ only in IMU noise, bias and track corruptions).
+/// one trial (docs/design.md section 3: trials differ only in IMU noise, bias and track
+/// corruptions).
 #pragma once
 
 #include <cstdint>

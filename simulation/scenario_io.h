@@ -1,5 +1,6 @@
-/// The scenario folder of `viomc simulate` (docs/design.md section 7), so that outside tools can replay a
-/// trial: ground truth at every IMU tick, the IMU, the tracks, the points, Kalibr-style YAML.
+/// The scenario folder of `viomc simulate` (docs/design.md section 7), so that outside tools can
+/// replay a trial: ground truth at every IMU tick, the IMU, the tracks, the points, Kalibr-style
+/// YAML.
 #pragma once
 
 #include <string>

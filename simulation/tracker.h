@@ -1,4 +1,5 @@
-/// The perfect "tracker": bookkeeping of which visible points carry tracks (docs/design.md section 3).
+/// The perfect "tracker": bookkeeping of which visible points carry tracks (docs/design.md section
+/// 3).
 #pragma once
 
 #include <cstdint>

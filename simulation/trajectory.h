@@ -58,7 +58,8 @@ struct TrajectorySample {
 /// the spatial acceleration inside a tick is R(t) accel_b + gravity_s, which equals alpha_s at the
 /// start of the tick and departs from it by at most |omega| dt |accel_b| within it.
 /// The last sample's inputs are drawn but never integrated. Rules applied after each tick's draw:
-/// the flip rule on position, on velocity, on theta (docs/design.md section 3), then the position guard.
+/// the flip rule on position, on velocity, on theta (docs/design.md section 3), then the position
+/// guard.
 std::vector<TrajectorySample> SimulateTrajectory(const TrajectoryOptions& options,
                                                  core::RandomStream* rng);
 

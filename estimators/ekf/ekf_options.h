@@ -1,4 +1,5 @@
-/// Options of the XIVO-style EKF (docs/design.md section 5.1); defaults are the paper's configuration.
+/// Options of the XIVO-style EKF (docs/design.md section 5.1); defaults are the paper's
+/// configuration.
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
-/// Feature initialization outside the EKF state (docs/design.md section 5.1): each track not in the state
-/// is a candidate; once two of its views have enough parallax, the two-view angular-error
+/// Feature initialization outside the EKF state (docs/design.md section 5.1): each track not in the
+/// state is a candidate; once two of its views have enough parallax, the two-view angular-error
 /// triangulation (estimators/triangulation.h) starts a per-feature 3x3 "subfilter" on
 /// p = (x/z, y/z, log z) in the camera of its first view, which every later view updates with the
 /// camera poses held fixed at the EKF's estimates. The EKF takes the candidates whose depth is

@@ -19,7 +19,8 @@
 ///         [ -dR [Jl(phi) a]x dt        0   I      ]
 ///   B_g = [ -Jr(phi) dt ;  -dR d(Gamma2 a)/dphi dt^3 ;  -dR d(Jl a)/dphi dt^2 ]   (d e / d b_g)
 ///   B_a = [ 0 ;            -dR Gamma2(phi) dt^2 ;       -dR Jl(phi) dt ]          (d e / d b_a)
-/// White noise held over the step has variance density^2 / dt_k per axis (docs/design.md section 3), so
+/// White noise held over the step has variance density^2 / dt_k per axis (docs/design.md section
+/// 3), so
 ///   Sigma <- A Sigma A^T + B_g B_g^T s_g^2 / dt_k + B_a B_a^T s_a^2 / dt_k   (eq. preint_cov)
 /// and the bias Jacobians J = d e / d(b_g, b_a) (9x6) follow J <- A J + [B_g B_a] (eq. preint_jac).
 ///

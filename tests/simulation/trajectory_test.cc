@@ -74,8 +74,8 @@ TEST(Trajectory, WithoutTheGuardTheFlipRuleAloneOvershoots) {
 }
 
 TEST(Trajectory, PathLengthIsInThePapersRange) {
-  // The paper reports 127.76 m over 80 s (the original brief expected ~130-140 m); world seeds 0-7 give 136-147 m.
-  // Accept +-20 % of the paper's figure.
+  // The paper reports 127.76 m over 80 s (the original brief expected ~130-140 m); world seeds 0-7
+  // give 136-147 m. Accept +-20 % of the paper's figure.
   for (uint64_t seed : {0, 1, 2, 3}) {
     const double length = PathLength(Simulate(seed));
     EXPECT_GT(length, 0.8 * 127.76) << seed;
