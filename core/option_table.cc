@@ -33,6 +33,20 @@ bool CheckOptionRange(const char* name, double value, const OptionRange& range, 
       return CheckPositive(name, value, why);
     case OptionRange::kNonNegative:
       return CheckNonNegative(name, value, why);
+    case OptionRange::kPositiveAtMost:
+      if (value > 0.0 && value <= range.hi) return true;
+      if (why) {
+        *why = std::string(name) + " must be in (0, " + FormatNumber(range.hi) + "] (got " +
+               FormatNumber(value) + ")";
+      }
+      return false;
+    case OptionRange::kZeroOrClosed:
+      if (value == 0.0 || (value >= range.lo && value <= range.hi)) return true;
+      if (why) {
+        *why = std::string(name) + " must be 0 or in [" + FormatNumber(range.lo) + ", " +
+               FormatNumber(range.hi) + "] (got " + FormatNumber(value) + ")";
+      }
+      return false;
     case OptionRange::kUnchecked:
       break;
   }

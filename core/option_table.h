@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <string_view>
@@ -12,15 +13,16 @@
 #include <variant>
 #include <vector>
 
+#include "core/errors.h"
 #include "core/text_io.h"
 
 namespace viomc::core {
 
 /// The values an option accepts; the messages are those of core/validation.h.
 struct OptionRange {
-  enum Kind { kUnchecked, kClosed, kPositive, kNonNegative };
+  enum Kind { kUnchecked, kClosed, kPositive, kNonNegative, kPositiveAtMost, kZeroOrClosed };
   Kind kind = kUnchecked;
-  double lo = 0.0, hi = 0.0;  ///< kClosed: lo <= value <= hi
+  double lo = 0.0, hi = 0.0;  ///< kClosed, kZeroOrClosed: lo <= value <= hi; kPositiveAtMost: hi
 };
 
 /// lo <= value <= hi: "NAME must be in [lo, hi] (got v)".
@@ -29,6 +31,12 @@ inline OptionRange InRange(double lo, double hi) { return {OptionRange::kClosed,
 inline OptionRange Positive() { return {OptionRange::kPositive}; }
 /// value >= 0.
 inline OptionRange NonNegative() { return {OptionRange::kNonNegative}; }
+/// 0 < value <= hi: "NAME must be in (0, hi] (got v)".
+inline OptionRange PositiveAtMost(double hi) { return {OptionRange::kPositiveAtMost, 0.0, hi}; }
+/// value == 0 (a default chosen elsewhere) or lo <= value <= hi.
+inline OptionRange ZeroOrInRange(double lo, double hi) {
+  return {OptionRange::kZeroOrClosed, lo, hi};
+}
 /// Not checked by the table: the struct's IsValid checks it against another field.
 inline OptionRange CheckedAgainstAnotherField() { return {}; }
 
@@ -132,6 +140,42 @@ std::string OptionText(const Option<T>& option, const T& object) {
       },
       option.field);
   return text;
+}
+
+/// Sets the option's field of *object from `text` as the command line writes it: a number, true
+/// or false, an enumerator's name. Throws InvalidInput("WHERE: ...") for text that is none of
+/// these; the range is left to CheckOptions.
+template <class T>
+void SetOptionFromText(const Option<T>& option, std::string_view text, const std::string& where,
+                       T* object) {
+  std::visit(
+      [&](const auto& field) {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_same_v<F, EnumField<T>>) {
+          const int value = FindName(field.names, text);
+          if (value < 0) {
+            throw InvalidInput(where + ": " +
+                               NotANameMessage(option.name, field.names, std::string(text)));
+          }
+          field.set(object, value);
+        } else if constexpr (std::is_same_v<F, bool T::*>) {
+          if (text != "true" && text != "false") {
+            throw InvalidInput(where + ": " + option.name + " must be true or false (got '" +
+                               std::string(text) + "')");
+          }
+          object->*field = text == "true";
+        } else if constexpr (std::is_same_v<F, int T::*>) {
+          const long long value = ParseInteger(text, where, option.name);
+          if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+            throw InvalidInput(where + ": " + option.name + " '" + std::string(text) +
+                               "' is out of an int's range");
+          }
+          object->*field = static_cast<int>(value);
+        } else {
+          object->*field = ParseFinite(text, where, option.name);
+        }
+      },
+      option.field);
 }
 
 /// Adds PREFIX + name -> OptionText for every option of T::Table() to *texts.

@@ -2,6 +2,7 @@ add_library(viomc_estimators
   estimator.cc
   factory.cc
   triangulation.cc
+  variant.cc
   ekf/ekf.cc
   ekf/ekf_options.cc
   ekf/ekf_measurement.cc

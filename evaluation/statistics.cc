@@ -1,8 +1,10 @@
 #include "evaluation/statistics.h"
 
 #include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/validation.h"
 #include "evaluation/chi_square.h"
@@ -134,6 +136,40 @@ BinomialProportion TailProbability(const std::vector<double>& ate, double factor
   size_t above = 0;
   for (double v : ate) above += v > threshold ? 1 : 0;
   return WilsonInterval(above, ate.size(), confidence);
+}
+
+std::string PairedDifference::BriefReport() const {
+  return core::FormatNumber(mean) + " [" + core::FormatNumber(lower) + ", " +
+         core::FormatNumber(upper) + "] (" + core::FormatNumber(100 * confidence) +
+         "% t, n = " + std::to_string(count) + ")";
+}
+
+PairedDifference PairedDifferenceOf(const std::vector<double>& a, const std::vector<double>& b,
+                                    double confidence) {
+  if (a.size() != b.size()) throw std::invalid_argument("PairedDifferenceOf: sizes differ");
+  std::vector<double> d;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) d.push_back(a[i] - b[i]);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  PairedDifference out;
+  out.count = d.size();
+  out.confidence = confidence;
+  out.mean = out.lower = out.upper = nan;
+  if (d.empty()) return out;
+  double sum = 0.0;
+  for (double v : d) sum += v;
+  out.mean = sum / d.size();
+  if (d.size() < 2) return out;
+  double squares = 0.0;
+  for (double v : d) squares += (v - out.mean) * (v - out.mean);
+  const double n = static_cast<double>(d.size());
+  const boost::math::students_t t(n - 1);
+  const double half =
+      boost::math::quantile(t, 0.5 + 0.5 * confidence) * std::sqrt(squares / (n - 1) / n);
+  out.lower = out.mean - half;
+  out.upper = out.mean + half;
+  return out;
 }
 
 }  // namespace viomc::evaluation

@@ -83,4 +83,24 @@ BinomialProportion WilsonInterval(size_t successes, size_t trials, double confid
 BinomialProportion TailProbability(const std::vector<double>& ate, double factor = 2.0,
                                    double confidence = 0.95);
 
+/// The mean difference of paired values d_i = a_i - b_i (the same trial of two estimators), over
+/// the i where both are finite, with its Student-t interval:
+///   mean +- t_{(1+c)/2, n-1} * s / sqrt(n),   s^2 = sum (d_i - mean)^2 / (n - 1),
+/// c the confidence. Pairing removes the trial-to-trial spread that the two share, so a
+/// difference far smaller than either spread can be significant. NaN interval when n < 2.
+struct PairedDifference {
+  size_t count = 0;   ///< pairs with both values finite
+  double mean = 0.0;  ///< mean of a_i - b_i (NaN when n = 0)
+  double lower = 0.0, upper = 0.0;
+  double confidence = 0.95;
+
+  /// e.g. "-0.0012 [-0.0018, -0.0006] (95% t, n = 20)".
+  std::string BriefReport() const;
+};
+
+/// The paired difference of a and b (equal sizes, a_i and b_i from the same trial), confidence in
+/// (0, 1). Throws std::invalid_argument when the sizes differ.
+PairedDifference PairedDifferenceOf(const std::vector<double>& a, const std::vector<double>& b,
+                                    double confidence = 0.95);
+
 }  // namespace viomc::evaluation

@@ -15,6 +15,8 @@ struct TestOptions {
   double scale = 0.1;   ///< > 0
   double offset = 0.0;  ///< >= 0
   double ratio = 3e-4;  ///< not checked by the table
+  double gain = 1.0;    ///< (0, 5]
+  int samples = 0;      ///< 0 or [2, 100]
   bool enabled = true;
   Shape shape = Shape::kSquare;
 
@@ -25,6 +27,8 @@ struct TestOptions {
         {"scale", &O::scale, Positive(), "m"},
         {"offset", &O::offset, NonNegative(), "m"},
         {"ratio", &O::ratio, CheckedAgainstAnotherField(), ""},
+        {"gain", &O::gain, PositiveAtMost(5), ""},
+        {"samples", &O::samples, ZeroOrInRange(2, 100), ""},
         {"enabled", &O::enabled, {}, "switch"},
         {"shape", Enum(&O::shape, {"round", "square", "flat"}), {}, "shape:"},
     };
@@ -47,6 +51,23 @@ TEST(OptionTable, ChecksRangesWithTheValidationMessages) {
   o.offset = NAN;
   EXPECT_FALSE(CheckOptions(TestOptions::Table(), o, &why));
   EXPECT_EQ(why, "offset must be >= 0 (got nan)");
+  o = TestOptions{};
+  for (double gain : {0.0, 5.000001, double(NAN)}) {
+    o.gain = gain;
+    EXPECT_FALSE(CheckOptions(TestOptions::Table(), o, &why)) << gain;
+    EXPECT_EQ(why.rfind("gain must be in (0, 5] (got ", 0), 0u) << why;
+  }
+  o.gain = 5.0;
+  EXPECT_TRUE(CheckOptions(TestOptions::Table(), o, &why)) << why;
+  for (int samples : {1, 101, -2}) {
+    o.samples = samples;
+    EXPECT_FALSE(CheckOptions(TestOptions::Table(), o, &why)) << samples;
+    EXPECT_EQ(why, "samples must be 0 or in [2, 100] (got " + std::to_string(samples) + ")");
+  }
+  for (int samples : {0, 2, 100}) {
+    o.samples = samples;
+    EXPECT_TRUE(CheckOptions(TestOptions::Table(), o, &why)) << why;
+  }
   o = TestOptions{};
   o.ratio = -1e9;  // left to the struct's own check
   EXPECT_TRUE(CheckOptions(TestOptions::Table(), o, &why));
@@ -79,7 +100,8 @@ TEST(OptionTable, TextIsShortestAndReadsBackExactly) {
   AppendOptionTexts(o, "test.", &texts);
   const std::map<std::string, std::string> expected = {
       {"test.count", "4"},     {"test.scale", "0.1"},    {"test.offset", "0"},
-      {"test.ratio", "3e-04"}, {"test.enabled", "true"}, {"test.shape", "square"}};
+      {"test.ratio", "3e-04"}, {"test.enabled", "true"}, {"test.shape", "square"},
+      {"test.gain", "1"},      {"test.samples", "0"}};
   EXPECT_EQ(texts, expected);
   // Doubles that decimal text cannot hold exactly read back bit for bit.
   for (double value : {0.1, 1.0 / 3.0, 0.997, 1e-6, 9.81, 5e-6, M_PI, 1e300, 2.5e-308}) {

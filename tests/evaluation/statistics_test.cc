@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 #include "evaluation/chi_square.h"
 
@@ -88,6 +90,63 @@ TEST(StatisticsTest, TailProbabilityCountsTrialsAboveTwiceTheMean) {
   EXPECT_EQ(p.successes, 1u);
   EXPECT_EQ(p.trials, 10u);
   EXPECT_NEAR(p.fraction, 0.1, 1e-15);
+}
+
+}  // namespace
+}  // namespace viomc::evaluation
+
+namespace viomc::evaluation {
+namespace {
+
+// The t quantiles with 1 and 2 degrees of freedom have closed forms, which rule out a wrong
+// degree of freedom (n instead of n - 1), a population instead of a sample std, or a one-sided
+// quantile: t_1(p) = tan(pi (p - 1/2)) (Cauchy), t_2(p) = (2p - 1) / sqrt(2 p (1 - p)).
+TEST(StatisticsTest, PairedDifferenceIntervalMatchesClosedFormTQuantiles) {
+  const double pi = std::acos(-1.0), p = 0.975;
+  // n = 2: d = {1, 4}, mean 2.5, s / sqrt(n) = |4 - 1| / 2.
+  PairedDifference two = PairedDifferenceOf({3.0, 10.0}, {2.0, 6.0});
+  EXPECT_EQ(two.count, 2u);
+  EXPECT_DOUBLE_EQ(two.mean, 2.5);
+  EXPECT_NEAR(two.upper - two.mean, std::tan(pi * (p - 0.5)) * 1.5, 1e-9);
+  EXPECT_NEAR(two.mean - two.lower, std::tan(pi * (p - 0.5)) * 1.5, 1e-9);
+  // n = 3: d = {1, 2, 6}, mean 3, s^2 = (4 + 1 + 9) / 2 = 7.
+  PairedDifference three = PairedDifferenceOf({1.0, 2.0, 6.0}, {0.0, 0.0, 0.0});
+  const double t2 = (2 * p - 1) / std::sqrt(2 * p * (1 - p));
+  EXPECT_DOUBLE_EQ(three.mean, 3.0);
+  EXPECT_NEAR(three.upper, 3.0 + t2 * std::sqrt(7.0 / 3.0), 1e-9);
+  // Another confidence: 0.5 with 1 dof is tan(pi / 4) = 1.
+  PairedDifference half = PairedDifferenceOf({3.0, 10.0}, {2.0, 6.0}, 0.5);
+  EXPECT_NEAR(half.upper - half.mean, 1.5, 1e-12);
+}
+
+TEST(StatisticsTest, PairedDifferenceSkipsUnpairedValuesAndCancelsSharedSpread) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  PairedDifference d = PairedDifferenceOf({1.0, nan, 5.0, 2.0}, {0.0, 1.0, inf, 1.0});
+  EXPECT_EQ(d.count, 2u);  // only trials 0 and 3 have both values
+  EXPECT_DOUBLE_EQ(d.mean, 1.0);
+  EXPECT_DOUBLE_EQ(d.lower, 1.0);  // both differences are 1: zero spread
+  EXPECT_DOUBLE_EQ(d.upper, 1.0);
+  PairedDifference one = PairedDifferenceOf({2.0}, {1.0});
+  EXPECT_EQ(one.count, 1u);
+  EXPECT_DOUBLE_EQ(one.mean, 1.0);
+  EXPECT_TRUE(std::isnan(one.lower) && std::isnan(one.upper));
+  EXPECT_TRUE(std::isnan(PairedDifferenceOf({nan}, {1.0}).mean));
+  EXPECT_THROW(PairedDifferenceOf({1.0}, {1.0, 2.0}), std::invalid_argument);
+  // A spread of 1 shared by both, a difference of 1e-3 with a spread of 1e-5: the interval is
+  // that of the 1e-5 spread, far inside +-1e-3, though the unpaired spreads overlap entirely.
+  std::vector<double> a, b;
+  for (int i = 0; i < 20; ++i) {
+    const double shared = std::sin(1.7 * i), own = 1e-5 * std::cos(2.3 * i);
+    b.push_back(shared);
+    a.push_back(shared + 1e-3 + own);
+  }
+  const PairedDifference paired = PairedDifferenceOf(a, b);
+  EXPECT_NEAR(paired.mean, 1e-3, 1e-5);
+  EXPECT_GT(paired.lower, 0.9e-3);
+  EXPECT_LT(paired.upper, 1.1e-3);
+  EXPECT_NE(paired.BriefReport().find("(95% t, n = 20)"), std::string::npos)
+      << paired.BriefReport();
 }
 
 }  // namespace
