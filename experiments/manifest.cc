@@ -52,6 +52,7 @@ Manifest Manifest::FromJson(const std::string& text, const std::string& where) {
     m.git_commit = j.at("git_commit").get<std::string>();
     m.preset = j.at("preset").get<std::string>();
     m.estimators = j.at("estimators").get<std::vector<std::string>>();
+    if (m.estimators.empty()) throw InvalidInput(where + ": the sweep names no estimator");
     m.trials = j.at("trials").get<int>();
     m.seed = j.at("seed").get<uint64_t>();
     m.world_seed = j.at("world_seed").get<uint64_t>();

@@ -56,7 +56,9 @@ std::string Duration(double seconds) {
 /// Everything a worker needs, fixed before the workers start.
 struct Plan {
   SweepPreset preset;
-  std::vector<std::string> estimators;
+  std::vector<std::string> estimators;  ///< the variants' names, in their canonical order
+  std::vector<estimators::Variant> variants;
+  std::vector<estimators::EstimatorOptions> options;  ///< each variant's resolved options
   int trials = 0;
   Manifest manifest;
 };
@@ -91,7 +93,8 @@ UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, 
   } catch (const std::exception& e) {
     data_error = std::string("simulation: ") + e.what();
   }
-  for (const std::string& name : plan.estimators) {
+  for (size_t v = 0; v < plan.variants.size(); ++v) {
+    const std::string& name = plan.estimators[v];
     auto fail = [&](const std::string& why) {
       out.rows.push_back({name, trial, TrialMetrics::Failed(why)});
       out.sums.emplace_back();
@@ -105,7 +108,7 @@ UnitResult RunUnit(const simulation::World& world, const SweepOptions& options, 
       const estimators::SensorModel sensors = SensorsFor(
           world.options, trial_options, setting.assumed_sigma_px * options.assumed_sigma_scale);
       const TrialRecord record =
-          RunTrial(world, data, name, sensors, options.estimator, options.run);
+          RunTrial(world, data, plan.variants[v].base, sensors, plan.options[v], options.run);
       std::vector<evaluation::Vec9> errors;
       std::vector<evaluation::Nees> nees;
       errors.reserve(record.estimates.size());
@@ -369,13 +372,18 @@ void SuperviseUntilIdle(UnitPool* pool, Progress* progress, double checkpoint_in
 Plan MakePlan(const SweepOptions& options) {
   Plan plan;
   plan.preset = MakePreset(options.preset);
-  plan.estimators = CanonicalEstimators(options.estimators);
+  plan.variants = estimators::SelectVariants(options.estimators, options.variants);
   plan.trials = options.trials > 0 ? options.trials : plan.preset.default_trials;
   Manifest& m = plan.manifest;
   m.program_version = options.program_version;
   m.git_commit = options.git_commit;
   m.preset = options.preset;
   m.configuration = options.configuration;
+  for (const estimators::Variant& variant : plan.variants) {
+    plan.estimators.push_back(variant.name);
+    plan.options.push_back(variant.Resolve(options.estimator));
+    estimators::AppendVariantTexts(variant, plan.options.back(), &m.configuration);
+  }
   m.configuration["preset"] = options.preset;
   m.configuration["estimators"] = Join(plan.estimators, ",");
   m.configuration["trials"] = std::to_string(plan.trials);
@@ -395,14 +403,25 @@ Plan MakePlan(const SweepOptions& options) {
 
 }  // namespace
 
-std::vector<std::string> CanonicalEstimators(const std::vector<std::string>& requested) {
-  const std::vector<std::string> all = estimators::EstimatorNames();
-  if (requested.empty()) return all;
-  std::vector<std::string> out;
-  for (const std::string& name : all) {
-    if (std::find(requested.begin(), requested.end(), name) != requested.end()) out.push_back(name);
-  }
-  return out;
+const core::OptionTable<SweepOptions>& SweepOptions::Table() {
+  using O = SweepOptions;
+  static const core::OptionTable<SweepOptions> table = {
+      {"trials", &O::trials, core::ZeroOrInRange(2, 1000000),
+       "trials per setting, >= 2 for a sample covariance (0: the preset's default)"},
+      {"jobs", &O::jobs, core::InRange(1, 1024), "worker threads"},
+      {"shard", &O::shard, core::CheckedAgainstAnotherField(),
+       "run shard i of --num-shards, 0-based"},
+      {"num-shards", &O::num_shards, core::InRange(1, 1000000), "split the trials in n shards"},
+      {"assumed-sigma-scale", &O::assumed_sigma_scale, core::PositiveAtMost(1000),
+       "multiplies every setting's assumed pixel noise (1: as the preset says)"},
+      {"checkpoint-interval", &O::checkpoint_interval_s, core::Positive(),
+       "seconds between checkpoints"},
+      {"progress",
+       core::Enum(&O::progress, {"auto", "bar", "lines", "quiet"}),
+       {},
+       "progress on stderr (auto: a bar on a terminal, one line per setting in a log):"},
+  };
+  return table;
 }
 
 bool SweepOptions::IsValid(std::string* why) const {
@@ -414,28 +433,17 @@ bool SweepOptions::IsValid(std::string* why) const {
   if (std::find(presets.begin(), presets.end(), preset) == presets.end()) {
     return fail("preset: unknown preset '" + preset + "' (valid: " + Join(presets, ", ") + ")");
   }
-  const std::vector<std::string> names = estimators::EstimatorNames();
-  for (const std::string& e : estimators) {
-    if (std::find(names.begin(), names.end(), e) == names.end()) {
-      return fail("estimators: unknown estimator '" + e + "' (valid: " + Join(names, ", ") + ")");
+  try {
+    for (const auto& variant : estimators::SelectVariants(estimators, variants)) {
+      variant.Resolve(estimator);
     }
+  } catch (const core::InvalidInput& e) {
+    return fail(std::string(e.what()).substr(2));  // the message without its "--"
   }
-  if (trials != 0 && (trials < 2 || trials > 1000000)) {
-    return fail("trials: " + std::to_string(trials) +
-                " is not in [2, 1000000] (a sample covariance needs at least 2 trials)");
-  }
-  if (jobs < 1 || jobs > 1024)
-    return fail("jobs: " + std::to_string(jobs) + " is not in [1, 1024]");
-  if (num_shards < 1 || num_shards > 1000000) {
-    return fail("num-shards: " + std::to_string(num_shards) + " is not in [1, 1000000]");
-  }
+  if (!core::CheckOptions(Table(), *this, why)) return false;
   if (shard < 0 || shard >= num_shards) {
-    return fail("shard: " + std::to_string(shard) + " is not in [0, --num-shards " +
-                std::to_string(num_shards) + ")");
-  }
-  if (!(checkpoint_interval_s > 0)) return fail("checkpoint-interval: must be > 0 s");
-  if (!(assumed_sigma_scale > 0 && assumed_sigma_scale <= 1000)) {
-    return fail("assumed-sigma-scale: " + Num(assumed_sigma_scale) + " is not in (0, 1000]");
+    return fail("shard must be in [0, num-shards - 1 = " + std::to_string(num_shards - 1) +
+                "] (got " + std::to_string(shard) + ")");
   }
   std::string reason;
   if (!world.IsValid(&reason) || !trial.IsValid(&reason) || !estimator.IsValid(&reason) ||

@@ -23,7 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "core/option_table.h"
 #include "estimators/estimator_options.h"
+#include "estimators/variant.h"
 #include "experiments/result_files.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
@@ -40,18 +42,22 @@ enum class ProgressMode {
 
 /// Everything a sweep needs.
 struct SweepOptions {
-  std::string preset = "quick";         ///< one of PresetNames()
-  std::vector<std::string> estimators;  ///< each one of EstimatorNames(); empty: all of them
-  int trials = 0;                       ///< per setting, [2, 1000000]; 0: the preset's default
-  int jobs = 1;                         ///< worker threads, [1, 1024]
-  uint64_t seed = 0;                    ///< master seed of the trial streams
-  int shard = 0;                        ///< which shard, [0, num_shards)
-  int num_shards = 1;                   ///< [1, 1000000]
-  bool resume = false;                  ///< continue the sweep already in the folder
-  double checkpoint_interval_s = 5.0;   ///< seconds between checkpoints, > 0
+  std::string preset = "quick";  ///< one of PresetNames()
+  /// Each a back-end (EstimatorNames()) or a name in `variants`; empty: every back-end and
+  /// every variant.
+  std::vector<std::string> estimators;
+  std::vector<estimators::Variant> variants;  ///< named back-ends with option overrides
+  int trials = 0;                      ///< per setting, [2, 1000000]; 0: the preset's default
+  int jobs = 1;                        ///< worker threads, [1, 1024]
+  uint64_t seed = 0;                   ///< master seed of the trial streams
+  int shard = 0;                       ///< which shard, [0, num_shards)
+  int num_shards = 1;                  ///< [1, 1000000]
+  bool resume = false;                 ///< continue the sweep already in the folder
+  double checkpoint_interval_s = 5.0;  ///< seconds between checkpoints, > 0
   /// Multiplies every setting's assumed pixel noise, (0, 1000]; a product beyond what an
   /// estimator accepts makes its trials fail, recorded with the reason.
   double assumed_sigma_scale = 1.0;
+  ProgressMode progress = ProgressMode::kAuto;
   simulation::WorldOptions world;  ///< duration already resolved (see PresetDuration)
   simulation::TrialOptions trial;  ///< IMU noise; the corruption comes from each setting
   estimators::EstimatorOptions estimator;
@@ -60,10 +66,12 @@ struct SweepOptions {
   /// the sweep adds its own (preset, estimators, trials, seed, world-seed, duration, ...).
   std::map<std::string, std::string> configuration;
   std::string program_version = "unknown", git_commit;
-  ProgressMode progress = ProgressMode::kAuto;
   const std::atomic<bool>* stop = nullptr;  ///< when set true: finish the units in flight, stop
   int stop_after_units = -1;  ///< for tests: stop after this many units of this run (< 0: never)
 
+  /// The sweep's own numeric and enum options (preset, estimators, seed and the --resume switch
+  /// are declared by the command).
+  static const core::OptionTable<SweepOptions>& Table();
   /// True when every field is in range; otherwise says why (starting with the option name).
   bool IsValid(std::string* why) const;
 };
@@ -85,9 +93,6 @@ struct SweepResult {
   /// A few lines for a terminal.
   std::string BriefReport() const;
 };
-
-/// The estimators of `requested` in EstimatorNames() order without repeats (all when empty).
-std::vector<std::string> CanonicalEstimators(const std::vector<std::string>& requested);
 
 /// Runs (or resumes) the sweep into `out_dir`. Throws core::InvalidInput naming the option for
 /// invalid options, an output folder that holds something else without --resume, or a --resume

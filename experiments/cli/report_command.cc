@@ -26,9 +26,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -40,6 +42,7 @@
 #include "core/time.h"
 #include "estimators/estimator.h"
 #include "evaluation/chi_square.h"
+#include "evaluation/statistics.h"
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/scenario_options.h"
 #include "experiments/result_files.h"
@@ -64,6 +67,8 @@ struct ReportOptions {
   std::string python = "/usr/bin/python3";  ///< Debian's interpreter, which has matplotlib
   int dpi = 200;                            ///< PNG resolution, [72, 1200]
   int trajectory_points = 4000;             ///< samples of the path handed to the plot, [100, 1e6]
+  /// The estimator the others' per-trial differences are taken against; "": the sweep's first.
+  std::string baseline;
 
   /// True when every field is in range; otherwise says why (starting with the option name).
   bool IsValid(std::string* why) const {
@@ -212,8 +217,63 @@ json MetricsJson() {
   return list;
 }
 
+/// The metrics of the paired-difference table (trials.csv names).
+const std::vector<std::string>& PairedMetrics() {
+  static const std::vector<std::string> names = {"ate_se3_rmse", "nees_pose_mean"};
+  return names;
+}
+
+/// Per estimator other than `baseline`, per metric of PairedMetrics(): the mean and 95% interval
+/// of the per-trial difference estimator - baseline over the trials both finished without
+/// diverging (the same trial numbers: the same simulated inputs).
+json PairedJson(const SettingResults& results, const std::vector<std::string>& estimators,
+                const std::string& baseline) {
+  std::vector<const MetricColumn*> columns;
+  for (const std::string& name : PairedMetrics()) {
+    for (const MetricColumn& c : TrialMetricColumns()) {
+      if (c.name == name && !c.IsInteger()) columns.push_back(&c);
+    }
+  }
+  if (columns.size() != PairedMetrics().size()) {
+    throw std::logic_error("PairedMetrics() names a metric that is not a real column");
+  }
+  // value[estimator][metric][trial], NaN for a diverged or missing trial.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::map<std::string, std::vector<std::map<int, double>>> value;
+  for (const TrialRow& r : results.rows) {
+    auto& by_metric = value[r.estimator];
+    by_metric.resize(columns.size());
+    for (size_t m = 0; m < columns.size(); ++m) {
+      by_metric[m][r.trial] = r.metrics.diverged ? nan : r.metrics.*(columns[m]->real);
+    }
+  }
+  json out = json::object();
+  for (const std::string& e : estimators) {
+    if (e == baseline || !value.count(e) || !value.count(baseline)) continue;
+    json entry = json::object();
+    for (size_t m = 0; m < columns.size(); ++m) {
+      std::vector<double> a, b;
+      for (const auto& [trial, v] : value[baseline][m]) {
+        const auto it = value[e][m].find(trial);
+        if (it == value[e][m].end()) continue;
+        a.push_back(it->second);
+        b.push_back(v);
+      }
+      const evaluation::PairedDifference d = evaluation::PairedDifferenceOf(a, b);
+      auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+      entry[columns[m]->name] = {{"count", d.count},
+                                 {"mean", number(d.mean)},
+                                 {"lower", number(d.lower)},
+                                 {"upper", number(d.upper)}};
+    }
+    out[e] = std::move(entry);
+  }
+  return out;
+}
+
 /// Everything the script plots, read from the sweep folder.
-json ReportData(const std::string& dir, const Manifest& manifest, int trajectory_points) {
+json ReportData(const std::string& dir, const Manifest& manifest, int trajectory_points,
+                const std::string& baseline) {
   json data;
   data["sweep"] = {{"folder", fs::absolute(dir).lexically_normal().string()},
                    {"preset", manifest.preset},
@@ -229,6 +289,8 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
   data["known_estimators"] = estimators::EstimatorNames();
   data["frame_period_s"] = static_cast<double>(core::kFramePeriodNs) / core::kNsPerSecond;
   data["metrics"] = MetricsJson();
+  data["baseline"] = baseline;
+  data["paired_metrics"] = PairedMetrics();
   json settings = json::array();
   for (const SweepSetting& setting : manifest.settings) {
     const SettingResults results = LoadSettingResults(dir, setting.index, manifest.estimators);
@@ -251,6 +313,7 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
       by_estimator[manifest.estimators[e]] = std::move(entry);
     }
     s["estimators"] = std::move(by_estimator);
+    s["paired"] = PairedJson(results, manifest.estimators, baseline);
     settings.push_back(std::move(s));
   }
   data["settings"] = std::move(settings);
@@ -286,6 +349,9 @@ int RunReportCommand(const std::vector<std::string>& args) {
   add("trajectory-points",
       po::value(&options.trajectory_points)->default_value(options.trajectory_points),
       "samples of the ground-truth path in the trajectory figure");
+  add("baseline", po::value(&options.baseline),
+      "the estimator (or variant) the paired-difference table compares the others with "
+      "(default: the sweep's first)");
   po::variables_map vm;
   if (!ParseCommandLine(args, "usage: viomc report --in SWEEP_DIR --out REPORT_DIR", desc, &vm)) {
     return 0;
@@ -293,6 +359,12 @@ int RunReportCommand(const std::vector<std::string>& args) {
   std::string why;
   if (!options.IsValid(&why)) throw core::InvalidInput("--" + why);
   const Manifest manifest = ReadManifest(options.in_dir);
+  if (options.baseline.empty()) options.baseline = manifest.estimators.front();
+  Require(std::find(manifest.estimators.begin(), manifest.estimators.end(), options.baseline) !=
+              manifest.estimators.end(),
+          "baseline",
+          "'" + options.baseline + "' is not an estimator of this sweep (it ran " +
+              core::JoinNames(manifest.estimators) + ")");
   const std::string script = FindScript();
   std::error_code ec;
   if (!fs::exists(options.python, ec)) {
@@ -301,7 +373,8 @@ int RunReportCommand(const std::vector<std::string>& args) {
   }
 
   OutputFolder out(options.out_dir, "out");
-  const json data = ReportData(options.in_dir, manifest, options.trajectory_points);
+  const json data =
+      ReportData(options.in_dir, manifest, options.trajectory_points, options.baseline);
   core::WriteFileAtomic(out.staging() + "/report_data.json", data.dump() + "\n");
   const int status =
       RunProgram({options.python, script, "--data", out.staging() + "/report_data.json", "--out",

@@ -8,6 +8,7 @@
 #include "core/tum_io.h"
 #include "core/validation.h"
 #include "estimators/estimator.h"
+#include "estimators/variant.h"
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/estimator_cli.h"
 #include "experiments/cli/scenario_options.h"
@@ -74,12 +75,16 @@ int RunRun(const std::vector<std::string>& args) {
   estimators::EstimatorOptions estimator_options;
   RunOptions run;
   std::string out_dir, world_seed, seed, estimator = "ekf";
+  std::vector<std::string> variant_texts;
   double assumed_sigma_px = 1.0;
   po::options_description desc("viomc run");
   auto add = desc.add_options();
   const std::string estimator_help =
       "estimator to run (" + core::JoinNames(estimators::EstimatorNames()) + ")";
   add("estimator", po::value(&estimator)->default_value(estimator), estimator_help.c_str());
+  add("variant", po::value(&variant_texts)->composing(),
+      "NAME=BASE:OPTION=VALUE,...: defines --estimator NAME as the back-end BASE with other "
+      "options (as in viomc sweep)");
   add("out", po::value(&out_dir), "folder to create for estimate.tum, states.csv, metrics.json");
   add("seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)");
   add("assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
@@ -104,13 +109,19 @@ int RunRun(const std::vector<std::string>& args) {
   key.seed = ParseSeed(seed, "seed");
   const estimators::SensorModel sensors =
       SensorsFor(world_options, trial_options, assumed_sigma_px);
+  std::vector<estimators::Variant> definitions;
+  for (const std::string& text : variant_texts) {
+    definitions.push_back(estimators::ParseVariant(text));
+  }
+  const estimators::Variant variant = estimators::FindVariant(estimator, definitions, "estimator");
+  const estimators::EstimatorOptions options = variant.Resolve(estimator_options);
   // Checks the name and the options before any work (throws InvalidInput listing valid names).
-  estimators::MakeEstimator(estimator, sensors, estimator_options);
+  estimators::MakeEstimator(variant.base, sensors, options);
   OutputFolder out(out_dir, "out");
 
   const simulation::World world = simulation::MakeWorld(world_options);
   const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, key);
-  const TrialRecord record = RunTrial(world, trial, estimator, sensors, estimator_options, run);
+  const TrialRecord record = RunTrial(world, trial, variant.base, sensors, options, run);
   const TrialMetrics metrics = ComputeMetrics(record);
   std::vector<core::StampedPose> poses;
   for (const auto& e : record.estimates) {

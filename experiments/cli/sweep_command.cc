@@ -81,7 +81,8 @@ std::string Quote(const std::string& arg) {
 
 int RunSweepCommand(const std::vector<std::string>& args) {
   SweepOptions options;
-  std::string out_dir, world_seed, seed, estimators, progress = "auto";
+  std::string out_dir, world_seed, seed, estimators;
+  std::vector<std::string> variants;
   po::options_description desc("viomc sweep");
   std::string presets;
   for (const std::string& p : PresetNames()) presets += (presets.empty() ? "" : "|") + p;
@@ -92,22 +93,16 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   auto add = desc.add_options();
   add("preset", po::value(&options.preset), ("the settings to run: " + presets).c_str());
   add("estimators", po::value(&estimators)->default_value(all_estimators),
-      "comma-separated estimators to run on every trial");
-  add("trials", po::value(&options.trials)->default_value(0),
-      "trials per setting, >= 2 (0: the preset's default)");
-  add("jobs", po::value(&options.jobs)->default_value(1), "worker threads, >= 1");
+      "comma-separated estimators to run on every trial: back-ends and --variant names (default: "
+      "every back-end and every variant)");
+  add("variant", po::value(&variants)->composing(),
+      "NAME=BASE:OPTION=VALUE,...: the back-end BASE with other options, run as NAME on the same "
+      "trials, e.g. swf-k20=swf:swf.window-size=20 (repeatable; `variant = ...` lines in "
+      "--config)");
   add("out", po::value(&out_dir), "the sweep folder (created, or continued with --resume)");
   add("seed", po::value(&seed)->default_value("0"), "master seed of the trials (integer >= 0)");
-  add("shard", po::value(&options.shard)->default_value(0), "run shard i of --num-shards, 0-based");
-  add("num-shards", po::value(&options.num_shards)->default_value(1),
-      "split the trials in n shards");
   add("resume", po::bool_switch(&options.resume), "continue the sweep already in --out");
-  add("assumed-sigma-scale", po::value(&options.assumed_sigma_scale)->default_value(1.0),
-      "multiplies every setting's assumed pixel noise (1: as the preset says)");
-  add("checkpoint-interval", po::value(&options.checkpoint_interval_s)->default_value(5.0),
-      "seconds between checkpoints");
-  add("progress", po::value(&progress)->default_value(progress),
-      "auto (a bar on a terminal, lines in a log), bar, lines or quiet");
+  AddTableOptions(&desc, &options);
   AddWorldOptions(&desc, &options.world, &world_seed);
   AddTrialOptions(&desc, &options.trial);
   AddRunOptions(&desc, &options.run);
@@ -127,20 +122,13 @@ int RunSweepCommand(const std::vector<std::string>& args) {
     Require(vm[option.name].defaulted(), option.name,
             "is set by each setting of the preset in a sweep");
   }
-  if (progress == "auto") {
-    options.progress = ProgressMode::kAuto;
-  } else if (progress == "bar") {
-    options.progress = ProgressMode::kBar;
-  } else if (progress == "lines") {
-    options.progress = ProgressMode::kLines;
-  } else if (progress == "quiet") {
-    options.progress = ProgressMode::kQuiet;
-  } else {
-    Require(false, "progress", "'" + progress + "' is not auto, bar, lines or quiet");
+  for (const std::string& text : variants)
+    options.variants.push_back(estimators::ParseVariant(text));
+  if (!vm["estimators"].defaulted()) {
+    options.estimators = SplitList(estimators);
+    Require(!options.estimators.empty(), "estimators",
+            "names no estimator (valid: " + all_estimators + " or a --variant name)");
   }
-  options.estimators = SplitList(estimators);
-  Require(!options.estimators.empty(), "estimators",
-          "names no estimator (valid: " + all_estimators + ")");
   const SweepPreset preset = MakePreset(options.preset);
   if (vm["duration"].defaulted() && preset.default_duration_s > 0) {
     options.world.trajectory.duration_s = preset.default_duration_s;

@@ -26,7 +26,8 @@ target_compile_definitions(viomc_sweep_golden_test PRIVATE VIOMC_BINARY="$<TARGE
 add_dependencies(viomc_sweep_golden_test viomc)
 # `viomc report` end to end: bad input, valid PNG/SVG figures, the page in headless Chromium,
 # sweeps with one estimator, a missing setting or an interrupted run.
-viomc_add_test(viomc_report_command_test SOURCES report_command_test.cc)
+viomc_add_test(viomc_report_command_test SOURCES report_command_test.cc
+               LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(viomc_report_command_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_report_command_test viomc)
 # report.py and its package viomc_report as Python unit tests: the box plots' vertical scale,

@@ -3,9 +3,12 @@
 // setting still reporting what is missing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -203,6 +206,62 @@ TEST(ReportCommand, AnInterruptedSweepRendersWithTheTrialsItHas) {
   const std::string markdown = ReadText(fs::path(report) / "report.md");
   EXPECT_NE(markdown.find("the sweep is incomplete"), std::string::npos) << markdown;
   EXPECT_TRUE(fs::exists(fs::path(report) / "index.html"));
+}
+
+// A variant is reported as an estimator of its own, and its per-trial differences from the
+// baseline (the same trials) are the mean and interval report_data.json carries. A baseline the
+// sweep did not run is one line, exit 2 and no folder.
+TEST(ReportCommand, PairedDifferencesAgainstTheBaselineAreThoseOfTheTrials) {
+  const std::string sweep = TempPath("paired-sweep"), report = TempPath("paired-report");
+  const RunResult ran = RunViomc(
+      "sweep --preset tiny --trials 3 --duration 3 --jobs 2 --progress quiet --estimators "
+      "ekf,ekf-few --variant ekf-few=ekf:ekf.max-features=8 --out " +
+      sweep);
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  const RunResult bad = RunViomc("report --in " + sweep + " --baseline swf --out " + report);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(Lines(bad.err), 1u) << bad.err;
+  EXPECT_NE(bad.err.find("--baseline: 'swf' is not an estimator of this sweep (it ran ekf or "
+                         "ekf-few)"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(report));
+
+  const RunResult r = RunViomc("report --in " + sweep + " --baseline ekf --out " + report);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json data = nlohmann::json::parse(ReadText(report + "/report_data.json"));
+  EXPECT_EQ(data["baseline"], "ekf");
+  int compared = 0;
+  for (const auto& s : data["settings"]) {
+    const auto& base = s["estimators"]["ekf"]["trials"];
+    const auto& few = s["estimators"]["ekf-few"]["trials"];
+    ASSERT_EQ(base.size(), few.size());
+    EXPECT_FALSE(s["paired"].contains("ekf"));  // the baseline is not compared with itself
+    for (const char* metric : {"ate_se3_rmse", "nees_pose_mean"}) {
+      double sum = 0.0;
+      int n = 0;
+      for (size_t t = 0; t < base.size(); ++t) {
+        if (base[t]["diverged"] || few[t]["diverged"]) continue;
+        ASSERT_EQ(base[t]["trial"], few[t]["trial"]);
+        sum += few[t][metric].get<double>() - base[t][metric].get<double>();
+        ++n;
+      }
+      const auto& d = s["paired"]["ekf-few"][metric];
+      ASSERT_EQ(d["count"], n) << s["name"] << " " << metric;
+      if (n == 0) continue;
+      const double mean = d["mean"].get<double>();
+      EXPECT_NEAR(mean, sum / n, 1e-12 * std::max(1.0, std::abs(mean))) << metric;
+      if (n >= 2) {
+        EXPECT_LE(d["lower"].get<double>(), mean);
+        EXPECT_GE(d["upper"].get<double>(), mean);
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 4);
+  const std::string md = ReadText(report + "/report.md");
+  EXPECT_NE(md.find("## Paired differences against ekf"), std::string::npos);
+  EXPECT_NE(md.find("| variant ekf-few | ekf with max-features=8 |"), std::string::npos);
 }
 
 }  // namespace

@@ -113,6 +113,77 @@ TEST_F(SweepTest, ThreadsShardsAndResumeGiveByteIdenticalFiles) {
   ExpectSameFiles(Dir("jobs1"), Dir("resumed"));
 }
 
+/// The rows of a trials.csv by estimator, each row without its estimator column (the 7th).
+std::map<std::string, std::vector<std::string>> RowsByEstimator(const std::string& text) {
+  std::map<std::string, std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    size_t start = 0;
+    for (int comma = 0; comma < 6; ++comma) start = line.find(',', start) + 1;
+    const size_t end = line.find(',', start);
+    rows[line.substr(start, end - start)].push_back(line.substr(0, start) + line.substr(end + 1));
+  }
+  return rows;
+}
+
+// Variants run on the same trials as their base: at the base's own options a variant gives the
+// base's numbers to the bit, whatever the threads or shards; other options other numbers; and
+// the manifest pins each variant's resolved options, so a resume with another definition fails.
+TEST_F(SweepTest, VariantsArePairedWithTheirBaseAndPinnedByTheManifest) {
+  const int features = estimators::ekf::EkfOptions{}.max_features;
+  SweepOptions o = Tiny();
+  o.estimators = {"ekf-same", "ekf", "ekf-few"};
+  o.variants = {
+      estimators::ParseVariant("ekf-same=ekf:ekf.max-features=" + std::to_string(features)),
+      estimators::ParseVariant("ekf-few=ekf:ekf.max-features=8")};
+  const SweepResult r = RunSweep(Dir("one"), o);
+  EXPECT_EQ(r.estimator_trials, 36);
+  const auto rows = RowsByEstimator(ReadText(Dir("one") + "/trials.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows.at("ekf").size(), 12u);
+  EXPECT_EQ(rows.at("ekf"), rows.at("ekf-same"));
+  EXPECT_NE(rows.at("ekf"), rows.at("ekf-few"));
+  EXPECT_EQ(ReadText(Dir("one") + "/stats/tiny-noise-p1.ekf.csv"),
+            ReadText(Dir("one") + "/stats/tiny-noise-p1.ekf-same.csv"));
+  // Canonical order: the base, then its variants by name.
+  const std::string trials = ReadText(Dir("one") + "/trials.csv");
+  EXPECT_LT(trials.find(",ekf,0,"), trials.find(",ekf-few,0,"));
+  EXPECT_LT(trials.find(",ekf-few,0,"), trials.find(",ekf-same,0,"));
+  const std::string manifest = ReadText(Dir("one") + "/manifest.json");
+  EXPECT_NE(manifest.find("\"ekf-few.max-features\": \"8\""), std::string::npos);
+  EXPECT_NE(manifest.find("\"ekf-few.base\": \"ekf\""), std::string::npos);
+  EXPECT_NE(manifest.find("\"ekf-same.gate-probability\""), std::string::npos);
+
+  SweepOptions two = o;
+  two.jobs = 2;
+  RunSweep(Dir("two"), two);
+  ExpectSameFiles(Dir("one"), Dir("two"));
+  std::vector<std::string> shards;
+  for (int s = 0; s < 2; ++s) {
+    SweepOptions shard = o;
+    shard.shard = s;
+    shard.num_shards = 2;
+    RunSweep(Dir("shard" + std::to_string(s)), shard);
+    shards.push_back(Dir("shard" + std::to_string(s)));
+  }
+  MergeShards(Dir("merged"), shards);
+  ExpectSameFiles(Dir("one"), Dir("merged"));
+
+  SweepOptions other = o;
+  other.resume = true;
+  other.variants[1] = estimators::ParseVariant("ekf-few=ekf:ekf.max-features=9");
+  try {
+    RunSweep(Dir("one"), other);
+    FAIL();
+  } catch (const core::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("--ekf-few.max-features is 8 there, 9 here"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(SweepTest, RowsAreCanonicalAndCarryTheSettingParameters) {
   RunSweep(Dir("a"), Tiny());
   std::istringstream trials(ReadText(Dir("a") + "/trials.csv"));
@@ -308,14 +379,17 @@ TEST_F(SweepTest, InvalidOptionsNameTheOption) {
   EXPECT_EQ(why(o).rfind("estimators: unknown estimator 'kalman' (valid: ekf", 0), 0u);
   o = Tiny();
   o.trials = 1;
-  EXPECT_EQ(why(o).rfind("trials:", 0), 0u);
+  EXPECT_EQ(why(o), "trials must be 0 or in [2, 1000000] (got 1)");
   o = Tiny();
   o.jobs = 0;
-  EXPECT_EQ(why(o).rfind("jobs:", 0), 0u);
+  EXPECT_EQ(why(o), "jobs must be in [1, 1024] (got 0)");
+  o = Tiny();
+  o.progress = static_cast<ProgressMode>(7);
+  EXPECT_EQ(why(o), "progress must be auto, bar, lines or quiet (got '7')");
   o = Tiny();
   o.shard = 2;
   o.num_shards = 2;
-  EXPECT_EQ(why(o).rfind("shard:", 0), 0u);
+  EXPECT_EQ(why(o), "shard must be in [0, num-shards - 1 = 1] (got 2)");
   EXPECT_THROW(RunSweep(Dir("x"), o), core::InvalidInput);
   EXPECT_FALSE(fs::exists(Dir("x")));
 }

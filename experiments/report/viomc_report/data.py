@@ -190,7 +190,35 @@ class Sweep:
         for settings in self.by_experiment.values():
             settings.sort(key=lambda s: (s["assumed_sigma_px"] if s["experiment"] == "drift"
                                          else 0, s["sigma_px"], s["drift_px"], s["attribution"]))
+        self.baseline, self.paired_metrics = self._paired(data)
         self.missing = self._missing(known)
+
+    def _paired(self, data):
+        """The baseline estimator and the metrics of the paired-difference table, checked; each
+        setting's s["paired"][estimator][metric] holds count, mean, lower, upper."""
+        baseline = data.get("baseline")
+        if baseline not in self.estimators:
+            raise ReportDataError(
+                "report_data.json: the baseline %s is not one of the estimators (%s)"
+                % ("is missing" if baseline is None else "'%s'" % baseline,
+                   ", ".join(self.estimators)))
+        names = [m["name"] for m in self.metrics]
+        paired = data.get("paired_metrics", [])
+        for name in paired:
+            if name not in names:
+                raise ReportDataError("report_data.json: paired metric '%s' is not in "
+                                      "\"metrics\"" % name)
+        for s in data["settings"]:
+            for est in self.estimators:
+                if est == baseline:
+                    continue
+                entry = s.get("paired", {}).get(est, {})
+                absent = [m for m in paired if m not in entry]
+                if absent and s["trials_done"] > 0:
+                    raise ReportDataError(
+                        "report_data.json: setting %s has no paired difference of %s for %s"
+                        % (s["name"], ", ".join(absent), est))
+        return baseline, paired
 
     def _missing(self, known):
         """Sentences saying what this sweep lacks."""

@@ -51,6 +51,44 @@ def metric_table(sweep, experiment):
     return header, rows, note
 
 
+def paired_table(sweep):
+    """Header, rows and note of the paired differences against the baseline: per setting and
+    other estimator, the mean per-trial difference (estimator - baseline) of each paired metric
+    with its 95% Student-t interval, over the trials both finished."""
+    units = {m["name"]: m["unit"] for m in sweep.metrics}
+    header = ["setting", "estimator", "pairs"]
+    for name in sweep.paired_metrics:
+        header.append("%s difference%s" % (name, " [%s]" % units[name] if units[name] else ""))
+        header.append("%s: estimator vs %s" % (name, sweep.baseline))
+    rows = []
+    others = [e for e in sweep.estimators if e != sweep.baseline]
+    for experiment in EXPERIMENTS:
+        for s in sweep.by_experiment[experiment]:
+            for est in others:
+                entry = s.get("paired", {}).get(est, {})
+                if not entry:
+                    continue
+                row = [s["name"], est, str(min(entry[m]["count"] for m in sweep.paired_metrics))]
+                for name in sweep.paired_metrics:
+                    d = entry[name]
+                    row.append("%s [%s, %s]" % (fmt(d["mean"], 3), fmt(d["lower"], 3),
+                                                fmt(d["upper"], 3)))
+                    if d["lower"] is not None and d["lower"] > 0:
+                        row.append("higher")
+                    elif d["upper"] is not None and d["upper"] < 0:
+                        row.append("lower")
+                    else:
+                        row.append("no difference shown")
+                rows.append(row)
+    note = ("Paired differences against %s: for each trial both ran without diverging (the same "
+            "simulated inputs), the estimator's value minus %s's; mean and 95%% Student-t "
+            "interval over those trials. Pairing removes the spread the trials share, so it "
+            "shows differences that overlapping boxes hide. \"higher\"/\"lower\": the whole "
+            "interval is above/below zero. For ATE lower is better; for the average pose NEES "
+            "nearer 6 is." % (sweep.baseline, sweep.baseline))
+    return header, rows, note
+
+
 def benchmark_table(sweep):
     """Per estimator: wall time per frame and per trial, real-time factor, divergences."""
     header = ["estimator", "trials", "ms/frame median", "ms/frame p90", "s/trial median",
@@ -74,15 +112,34 @@ def benchmark_table(sweep):
     return header, rows
 
 
+def variant_rows(info):
+    """("variant NAME", "BASE with OPTION=VALUE ...") for each estimator that is a variant: the
+    manifest records its base (NAME.base) and every resolved option (NAME.OPTION); the options
+    shown are those that differ from the base's own (BASE.OPTION)."""
+    config = info["configuration"]
+    rows = []
+    for est in info["estimators"]:
+        base = config.get(est + ".base")
+        if base is None:
+            continue
+        differ = ["%s=%s" % (key[len(est) + 1:], value) for key, value in sorted(config.items())
+                  if key.startswith(est + ".") and key != est + ".base"
+                  and config.get(base + key[len(est):]) != value]
+        rows.append(["variant " + est, "%s with %s" % (base, ", ".join(differ) or
+                                                        "the same options")])
+    return rows
+
+
 def configuration_rows(sweep):
     """(option, value) rows describing the run."""
     info = sweep.info
     rows = [["preset", info["preset"]], ["estimators", ", ".join(info["estimators"])],
             ["trials per setting", str(info["trials"])], ["seed", str(info["seed"])],
-            ["world seed", str(info["world_seed"])],
-            ["duration [s]", info["configuration"].get("duration", "?")],
-            ["program", "viomc %s (%s)" % (info["version"], info["git_commit"] or "commit unknown")],
-            ["sweep folder", info["folder"]]]
+            ["world seed", str(info["world_seed"])]]
+    rows += variant_rows(info)
+    rows += [["duration [s]", info["configuration"].get("duration", "?")],
+             ["program", "viomc %s (%s)" % (info["version"], info["git_commit"] or "commit unknown")],
+             ["sweep folder", info["folder"]]]
     if info["num_shards"] > 1:
         rows.append(["shard", "%d of %d" % (info["shard"], info["num_shards"])])
     traj = sweep.data["trajectory"]
@@ -153,6 +210,13 @@ def write_pages(sweep, figures, out_dir):
         h.append("</ul></li>")
     h.append("</ul>")
     md.append("")
+
+    header, rows, note = paired_table(sweep)
+    if rows:
+        title = "Paired differences against %s" % sweep.baseline
+        h.append("<h2 id='paired'>%s</h2><p>%s</p>" % (html.escape(title), html.escape(note)))
+        h.append("<div class='wide'>%s</div>" % html_table(header, rows))
+        md += ["## %s\n" % title, note + "\n", md_table(header, rows)]
 
     h.append("<h2 id='trajectory'>The trajectory</h2>")
     if "trajectory" in figures:

@@ -54,9 +54,14 @@ def setting(index, name, experiment, sigma=0.0, drift=0.0, eta=0.0, assumed=0.5,
             "nees_state": [9.0 + f for f in range(FRAMES)],
             "nees_pose_band": band, "nees_state_band": band,
             "trials": [trial(i, offset) for i in range(trials)]}
+    # The paired differences swf - ekf: ATE higher by an interval above zero, NEES straddling 0.
+    paired = {"swf": {"ate_se3_rmse": {"count": trials, "mean": 0.002, "lower": 0.001,
+                                       "upper": 0.003},
+                      "nees_pose_mean": {"count": trials, "mean": -0.5, "lower": -1.5,
+                                         "upper": 0.5}}}
     return {"index": index, "name": name, "experiment": experiment, "sigma_px": sigma,
             "drift_px": drift, "attribution": eta, "assumed_sigma_px": assumed,
-            "trials_done": trials, "estimators": cells}
+            "trials_done": trials, "estimators": cells, "paired": paired}
 
 
 def report_data():
@@ -70,6 +75,8 @@ def report_data():
         "known_estimators": ESTIMATORS,
         "frame_period_s": 0.04,
         "metrics": [{"name": n, "unit": u, "brief": b, "integer": i} for n, u, b, i in METRICS],
+        "baseline": "ekf",
+        "paired_metrics": ["ate_se3_rmse", "nees_pose_mean"],
         "settings": [setting(31, "noise-0.25", "noise", sigma=0.25, assumed=0.25),
                      setting(32, "noise-0.5", "noise", sigma=0.5),
                      setting(33, "noise-1", "noise", sigma=1.0, assumed=1.0),
@@ -226,6 +233,51 @@ class ExperimentTest(unittest.TestCase):
             data.Sweep(d)
 
 
+class PairedTest(unittest.TestCase):
+    """The paired-difference table and the variants' configuration rows."""
+
+    def test_each_setting_and_other_estimator_gets_a_row_with_its_interval_and_verdict(self):
+        header, rows, note = page.paired_table(data.Sweep(report_data()))
+        self.assertEqual(header[:3], ["setting", "estimator", "pairs"])
+        self.assertIn("ate_se3_rmse difference [m]", header)
+        self.assertEqual(len(rows), 5)  # five settings, one estimator besides the baseline
+        self.assertEqual(rows[0][:3], ["noise-0.25", "swf", "3"])
+        self.assertEqual(rows[0][3:], ["0.002 [0.001, 0.003]", "higher",
+                                       "-0.5 [-1.5, 0.5]", "no difference shown"])
+        self.assertIn("against ekf", note)
+
+    def test_an_interval_below_zero_reads_lower_and_a_missing_one_no_difference(self):
+        d = report_data()
+        d["settings"][0]["paired"]["swf"]["ate_se3_rmse"] = {
+            "count": 3, "mean": -0.002, "lower": -0.003, "upper": -0.001}
+        d["settings"][1]["paired"]["swf"]["ate_se3_rmse"] = {
+            "count": 1, "mean": 0.002, "lower": None, "upper": None}
+        rows = page.paired_table(data.Sweep(d))[1]
+        self.assertEqual(rows[0][4], "lower")
+        self.assertEqual(rows[1][3:5], ["0.002 [n/a, n/a]", "no difference shown"])
+
+    def test_a_baseline_that_did_not_run_or_a_missing_difference_is_a_clear_error(self):
+        d = report_data()
+        d["baseline"] = "batch"
+        with self.assertRaisesRegex(data.ReportDataError, "baseline 'batch' is not one of"):
+            data.Sweep(d)
+        d = report_data()
+        del d["settings"][2]["paired"]["swf"]["nees_pose_mean"]
+        with self.assertRaisesRegex(data.ReportDataError,
+                                    "setting noise-1 has no paired difference of nees_pose_mean"):
+            data.Sweep(d)
+
+    def test_a_variant_row_names_its_base_and_the_options_that_differ(self):
+        info = {"estimators": ["ekf", "ekf-k", "ekf-same"],
+                "configuration": {"ekf.max-features": "60", "ekf.gate": "0.99",
+                                  "ekf-k.base": "ekf", "ekf-k.max-features": "30",
+                                  "ekf-k.gate": "0.99", "ekf-same.base": "ekf",
+                                  "ekf-same.max-features": "60", "ekf-same.gate": "0.99"}}
+        self.assertEqual(page.variant_rows(info),
+                         [["variant ekf-k", "ekf with max-features=30"],
+                          ["variant ekf-same", "ekf with the same options"]])
+
+
 class ScriptTest(unittest.TestCase):
     """report.py end to end on a small report_data.json."""
 
@@ -256,6 +308,8 @@ class ScriptTest(unittest.TestCase):
                 self.assertIn("%s: %s" % (name, brief), md)
             for name in expected:
                 self.assertIn('src="figures/%s.png"' % name, index)
+            self.assertIn("## Paired differences against ekf", md)
+            self.assertIn("<h2 id='paired'>Paired differences against ekf</h2>", index)
 
     def test_a_missing_required_metric_stops_the_script_with_the_message(self):
         with tempfile.TemporaryDirectory() as out:
