@@ -101,12 +101,18 @@ TEST(Variant, SelectionIsCanonicalWithoutRepeatsAndRefusesUnknownNames) {
   EXPECT_EQ(names(SelectVariants({"swf-k20", "swf", "ekf-b", "ekf", "ekf-a", "swf"}, defs)),
             "ekf ekf-a ekf-b swf swf-k20 ");
   EXPECT_EQ(names(SelectVariants({"swf", "ekf"}, defs)), "ekf swf ");
-  EXPECT_EQ(names(SelectVariants({}, defs)), "ekf ekf-a ekf-b swf swf-k20 ");
-  EXPECT_EQ(names(SelectVariants({}, {})), "ekf swf ");
-  EXPECT_NE(ErrorOf([&] {
-              SelectVariants({"ekf", "swf-k10"}, defs);
-            }).find("--estimators: unknown estimator 'swf-k10' (valid: ekf, swf, swf-k20, ekf-b"),
-            std::string::npos);
+  // Empty: every back-end, each followed by its variants.
+  std::string all, backends;
+  for (const std::string& b : EstimatorNames()) {
+    backends += b + " ";
+    all += b + " " + (b == "ekf" ? "ekf-a ekf-b " : b == "swf" ? "swf-k20 " : "");
+  }
+  EXPECT_EQ(names(SelectVariants({}, defs)), all);
+  EXPECT_EQ(names(SelectVariants({}, {})), backends);
+  const std::string unknown = ErrorOf([&] { SelectVariants({"ekf", "swf-k10"}, defs); });
+  EXPECT_EQ(unknown.rfind("--estimators: unknown estimator 'swf-k10' (valid: ekf, swf", 0), 0u)
+      << unknown;
+  EXPECT_NE(unknown.find(", swf-k20, ekf-b, ekf-a)"), std::string::npos) << unknown;
   std::vector<Variant> twice = defs;
   twice.push_back(ParseVariant("ekf-a=ekf"));
   EXPECT_EQ(ErrorOf([&] { SelectVariants({"ekf"}, twice); }),

@@ -89,6 +89,29 @@ TEST(Cli, RunWritesTrajectoryStatesAndMetrics) {
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), 16 + 120);
 }
 
+// A variant defined in an INI file (one `variant =` line each) runs its base with the overrides:
+// the same trajectory as the base given the same option on the command line.
+TEST(Cli, RunTakesAVariantFromTheConfigFile) {
+  const std::string ini = TempPath("variants.ini");
+  std::ofstream(ini) << "variant = ekf-f30=ekf:ekf.max-features=30\n"
+                        "variant = ekf-f20=ekf:ekf.max-features=20\n";
+  const std::string a = TempPath("run_variant"), b = TempPath("run_variant_base");
+  const std::string common = " --duration 2 --sigma-px 1 --seed 5 --out ";
+  const auto r = RunViomc("run --config " + ini + " --estimator ekf-f20" + common + a);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("ekf-f20 on world 0", 0), 0u) << r.out;
+  ASSERT_EQ(RunViomc("run --estimator ekf --ekf.max-features 20" + common + b).exit_code, 0);
+  EXPECT_EQ(ReadText(fs::path(a) / "estimate.tum"), ReadText(fs::path(b) / "estimate.tum"));
+  const std::string c = TempPath("run_variant_unknown");
+  const auto unknown = RunViomc("run --config " + ini + " --estimator ekf-f9" + common + c);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--estimator: unknown estimator 'ekf-f9' (valid: ekf, "),
+            std::string::npos)
+      << unknown.err;
+  EXPECT_NE(unknown.err.find(", ekf-f30, ekf-f20)"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(c));
+}
+
 TEST(Cli, HelpExitsZero) {
   for (const char* args : {"--help", "simulate --help", "excitation --help"}) {
     const auto r = RunViomc(args);
