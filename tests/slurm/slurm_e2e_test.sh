@@ -89,7 +89,9 @@ for _ in $(seq 100); do
 done
 [ "$(sinfo -h -o %T | head -n 1)" = "idle" ] || { echo "the node did not come up"; cat "$work/log/"*; exit 1; }
 
-sweep=(--preset tiny --estimators ekf --trials 4 --duration 2 --jobs 1 --progress quiet)
+# With a variant of the EKF, so that variants are shown to reach every shard the same way.
+sweep=(--preset tiny --estimators ekf,ekf-f8 --variant ekf-f8=ekf:ekf.max-features=8 --trials 4
+       --duration 2 --jobs 1 --progress quiet)
 
 wait_for() {  # wait_for JOBID... : until squeue lists none of them (at most 5 minutes)
   local ids
