@@ -11,6 +11,7 @@ using core::Mat3;
 using core::Vec3;
 
 Mat15 ImuResidualCovariance(const ImuPreintegration& p) {
+  if (p.with_bias_walk()) return p.covariance_with_bias_walk();
   const core::ImuNoiseDensities& n = p.noise();
   Mat15 C = Mat15::Zero();
   C.topLeftCorner<9, 9>() = p.covariance();

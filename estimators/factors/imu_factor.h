@@ -7,8 +7,11 @@
 ///   r_P  = R_i^T (T_j - T_i - V_i Dt - gravity_s Dt^2 / 2) - dP          (eq. imu_r_pos)
 ///   r_V  = R_i^T (V_j - V_i - gravity_s Dt) - dV                          (eq. imu_r_vel)
 ///   r_bg = b_g_j - b_g_i,  r_ba = b_a_j - b_a_i                          (eq. imu_r_bias)
-/// whitened as S r with S^T S = blockdiag(Sigma_preint^-1, (s_bg^2 Dt I)^-1, (s_ba^2 Dt I)^-1):
-/// the bias walk over Dt has variance density^2 Dt (docs/design.md section 3).
+/// whitened as S r with S^T S = C^-1, C = blockdiag(Sigma_preint, s_bg^2 Dt I, s_ba^2 Dt I): the
+/// bias walk over Dt has variance density^2 Dt (docs/design.md section 3). When the
+/// preintegration was made with_bias_walk, C is its Sigma15 instead (imu_preintegration.h, eq.
+/// preint_cov_walk): the walk inside the interval also spreads the deltas and correlates them
+/// with r_b. Only S changes; the residual and its Jacobians below are the same.
 ///
 /// Tangent Jacobians (right perturbations R <- R Exp(phi); Jr^-1 = Jr^-1(r_R)), with
 /// u_P = T_j - T_i - V_i Dt - gravity_s Dt^2 / 2 and u_V = V_j - V_i - gravity_s Dt:
@@ -30,8 +33,6 @@
 
 namespace viomc::estimators::factors {
 
-using Mat15 = Eigen::Matrix<double, 15, 15>;
-
 /// The 15-dof IMU residual of the file comment.
 class ImuFactor final : public ceres::SizedCostFunction<15, 7, 9, 7, 9> {
  public:
@@ -51,7 +52,7 @@ class ImuFactor final : public ceres::SizedCostFunction<15, 7, 9, 7, 9> {
   Mat15 sqrt_information_;
 };
 
-/// The 15x15 covariance of the unwhitened residual of ImuFactor for this preintegration.
+/// The 15x15 covariance C of the unwhitened residual of ImuFactor for this preintegration.
 Mat15 ImuResidualCovariance(const ImuPreintegration& preintegration);
 
 }  // namespace viomc::estimators::factors

@@ -20,8 +20,8 @@ std::vector<ImuStep> StepsBetween(const std::vector<core::ImuSample>& samples, i
 }
 
 ImuPreintegration::ImuPreintegration(const Vec3& b_g0, const Vec3& b_a0,
-                                     const core::ImuNoiseDensities& noise)
-    : b_g0_(b_g0), b_a0_(b_a0), noise_(noise) {}
+                                     const core::ImuNoiseDensities& noise, bool with_bias_walk)
+    : b_g0_(b_g0), b_a0_(b_a0), noise_(noise), with_bias_walk_(with_bias_walk) {}
 
 void ImuPreintegration::Reset() {
   dt_ = 0.0;
@@ -29,6 +29,7 @@ void ImuPreintegration::Reset() {
   dV_.setZero();
   dP_.setZero();
   covariance_.setZero();
+  covariance15_.setZero();
   bias_jacobian_.setZero();
 }
 
@@ -76,6 +77,19 @@ void ImuPreintegration::Step(const ImuStep& step) {
   covariance_ = A * covariance_ * A.transpose() +
                 var_g * B.leftCols<3>() * B.leftCols<3>().transpose() +
                 var_a * B.rightCols<3>() * B.rightCols<3>().transpose();
+  if (with_bias_walk_) {
+    // eq. preint_cov_walk: F = [A B; 0 I], the white noise on the deltas, the walk on eta.
+    Mat15 F = Mat15::Identity();
+    F.topLeftCorner<9, 9>() = A;
+    F.topRightCorner<9, 6>() = B;
+    covariance15_ = F * covariance15_ * F.transpose();
+    covariance15_.topLeftCorner<9, 9>() += var_g * B.leftCols<3>() * B.leftCols<3>().transpose() +
+                                           var_a * B.rightCols<3>() * B.rightCols<3>().transpose();
+    covariance15_.diagonal().segment<3>(9).array() +=
+        noise_.gyroscope_random_walk * noise_.gyroscope_random_walk * dt;
+    covariance15_.diagonal().segment<3>(12).array() +=
+        noise_.accelerometer_random_walk * noise_.accelerometer_random_walk * dt;
+  }
   bias_jacobian_ = A * bias_jacobian_ + B;
 
   // The deltas last: the Jacobians above are taken at the state before the step.

@@ -155,7 +155,8 @@ void Swf::Impl::AddState(int64_t t_ns, std::vector<ImuStep> steps) {
   const std::vector<ImuStep> more = factors::StepsBetween(imu_, integrated_until_ns_, t_ns);
   steps.insert(steps.end(), more.begin(), more.end());
   const core::NavState x_prev = window_->states().back()->Nav();
-  ImuPreintegration preintegration(x_prev.b_g, x_prev.b_a, sensors_.imu);
+  ImuPreintegration preintegration(x_prev.b_g, x_prev.b_a, sensors_.imu,
+                                   options_.preintegrate_bias_walk);
   preintegration.Integrate(steps);
   core::NavState x = preintegration.Predict(x_prev, sensors_.gravity_s);
   x.t_ns = t_ns;

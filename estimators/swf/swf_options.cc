@@ -43,6 +43,10 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
        "re-integrate an IMU interval when b_g moved this far, rad/s"},
       {"reintegrate-accel-bias", &O::reintegrate_accel_bias, Positive(),
        "re-integrate an IMU interval when b_a moved this far, m/s^2"},
+      {"preintegrate-bias-walk",
+       &O::preintegrate_bias_walk,
+       {},
+       "IMU factors with the bias walk inside the interval and its cross-terms"},
   };
   return table;
 }

@@ -43,6 +43,10 @@ struct SwfOptions {
   double reintegrate_gyro_bias = 1e-3;   ///< re-integrate an IMU interval when b_g moved this far
                                          ///< from its linearization point, rad/s, > 0
   double reintegrate_accel_bias = 1e-2;  ///< likewise for b_a, m/s^2, > 0
+  /// IMU factors whiten by the covariance with the bias walk inside the interval and its
+  /// cross-terms with the bias residual (imu_preintegration.h, eq. preint_cov_walk); false: the
+  /// deltas' white-noise covariance and the walk over the interval, uncorrelated.
+  bool preintegrate_bias_walk = false;
 
   /// Every option's name, field, range and help (swf_options.cc).
   static const core::OptionTable<SwfOptions>& Table();

@@ -12,7 +12,7 @@ viomc_add_test(viomc_factors_test
                        factors/reprojection_factor_test.cc factors/prior_factor_test.cc
                LIBS viomc_estimators)
 viomc_add_test(viomc_imu_preintegration_test SOURCES factors/imu_preintegration_test.cc
-               LIBS viomc_estimators)
+               LIBS viomc_estimators viomc_simulation)
 viomc_add_test(viomc_marginalization_test SOURCES factors/marginalization_test.cc
                LIBS viomc_estimators)
 # The smoother on whole trials (factory + trial runner) and `viomc run --estimator swf`.

@@ -17,8 +17,8 @@ using core::Vec3;
 using testing::RandomVec3;
 
 ImuPreintegration RandomPreintegration(core::RandomStream* rng, int ticks,
-                                       const core::ImuNoiseDensities& noise) {
-  ImuPreintegration p(RandomVec3(rng, 0.01), RandomVec3(rng, 0.1), noise);
+                                       const core::ImuNoiseDensities& noise, bool with_bias_walk) {
+  ImuPreintegration p(RandomVec3(rng, 0.01), RandomVec3(rng, 0.1), noise, with_bias_walk);
   const Vec3 w = RandomVec3(rng, 1.0), a = Vec3(0, 0, 9.81) + RandomVec3(rng, 2.0);
   for (int k = 0; k < ticks; ++k) {
     p.Integrate({w + RandomVec3(rng, 0.3), a + RandomVec3(rng, 0.5), 0.0025});
@@ -36,8 +36,9 @@ TEST(ImuFactor, PassesTheGradientChecker) {
   noise.gyroscope_random_walk = 1e-3;
   noise.accelerometer_random_walk = 1e-2;
   const Vec3 gravity_s(0, 0, -9.81);
-  for (int trial = 0; trial < 5; ++trial) {
-    const ImuPreintegration p = RandomPreintegration(&rng, 16 + 8 * trial, noise);
+  // Odd trials whiten with the bias walk inside the interval (a full 15x15 S).
+  for (int trial = 0; trial < 6; ++trial) {
+    const ImuPreintegration p = RandomPreintegration(&rng, 16 + 8 * trial, noise, trial % 2);
     const ImuFactor factor(p, gravity_s);
     core::NavState x_i;
     x_i.R_sb = core::Exp(RandomVec3(&rng, 1.0));

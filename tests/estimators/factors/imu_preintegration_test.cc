@@ -1,5 +1,6 @@
 /// IMU preintegration: exact agreement with the integrator on noise-free samples,
-/// bias Jacobians against re-integration, and the covariance against a seeded Monte-Carlo run.
+/// bias Jacobians against re-integration, and the covariance against seeded Monte-Carlo runs
+/// (white noise alone, and the simulator's IMU with its bias walk).
 #include "estimators/factors/imu_preintegration.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,9 @@
 #include "core/imu_integration.h"
 #include "core/random.h"
 #include "core/so3.h"
+#include "core/time.h"
+#include "estimators/factors/imu_factor.h"
+#include "simulation/imu.h"
 #include "tests/testing/numeric_jacobian.h"
 #include "tests/testing/random_values.h"
 
@@ -164,6 +168,88 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
       "Monte-Carlo preintegration covariance: worst entry %.2f standard errors, "
       "mean e^T Sigma^-1 e = %.3f (9 +- %.3f)\n",
       worst, chi2_mean, std::sqrt(18.0 / kRuns));
+}
+
+/// Mean of r^T C^-1 r over the runs, for a 15x15 residual covariance C.
+double MeanChiSquare(const std::vector<Eigen::Matrix<double, 15, 1>>& r, const Mat15& C) {
+  const Mat15 C_inv = C.inverse();
+  double sum = 0.0;
+  for (const auto& e : r) sum += e.dot(C_inv * e);
+  return sum / r.size();
+}
+
+TEST(ImuPreintegration, CovarianceWithBiasWalkMatchesTheSimulatorsImu) {
+  // The simulator's own IMU (simulation::SynthesizeImu: white noise and a bias walk from b_0 = 0,
+  // one increment per tick) over one 0.25 s interval, integrated about the true start bias 0.
+  // The residual of imu_factor.h at the truth, r = (Log(dR^T dR_true), dP_true - dP,
+  // dV_true - dV, b_g_N - b_g_0, b_a_N - b_a_0), must have the covariance Sigma15 (eq.
+  // preint_cov_walk). The walk densities are chosen so that it matters: it adds about as much
+  // velocity and rotation variance as the white noise, and correlates velocity with the
+  // accelerometer bias residual by ~0.6. Same criteria as the test above, for 15 dimensions:
+  // each entry of the sample covariance within 5 standard errors, and the mean of r^T C^-1 r
+  // within 5 of its standard errors (sqrt(30 / N)) of 15, which the covariance without the walk
+  // inside the interval (blockdiag(Sigma, walk over Dt)) must miss. The linearization error
+  // (bias changes ~0.035 m/s^2, 3.5e-3 rad/s over the interval) is ~1e-3 relative, below the
+  // standard errors (~3 %).
+  core::RandomStream rng(14);
+  const std::vector<ImuStep> truth = RandomSteps(&rng, 100);
+  std::vector<simulation::TrajectorySample> trajectory(truth.size() + 1);
+  for (size_t k = 0; k < trajectory.size(); ++k) {
+    trajectory[k].t_ns = static_cast<int64_t>(k) * core::kImuPeriodNs;
+    if (k < truth.size()) {
+      trajectory[k].gyro_b = truth[k].gyro;
+      trajectory[k].accel_b = truth[k].accel;
+    }
+  }
+  core::ImuNoiseDensities noise;
+  noise.gyroscope_noise_density = 1e-3;
+  noise.accelerometer_noise_density = 1e-2;
+  noise.gyroscope_random_walk = 7e-3;
+  noise.accelerometer_random_walk = 7e-2;
+  ImuPreintegration nominal(Vec3::Zero(), Vec3::Zero(), noise, true);
+  nominal.Integrate(truth);
+  const Mat15& Sigma = nominal.covariance_with_bias_walk();
+  // Without the flag the same preintegration gives today's covariance; with it, the 9x9 part of
+  // the white noise alone is unchanged.
+  ImuPreintegration plain(Vec3::Zero(), Vec3::Zero(), noise);
+  plain.Integrate(truth);
+  EXPECT_TRUE(MatricesNear(plain.covariance(), nominal.covariance(), 0.0));
+
+  constexpr int kRuns = 8000;
+  core::RandomStream noise_rng(core::DeriveSeed(0, "swf_preintegration_walk_noise"));
+  core::RandomStream bias_rng(core::DeriveSeed(0, "swf_preintegration_walk_bias"));
+  std::vector<Eigen::Matrix<double, 15, 1>> r(kRuns);
+  Mat15 S = Mat15::Zero();
+  for (int n = 0; n < kRuns; ++n) {
+    const simulation::ImuData imu =
+        simulation::SynthesizeImu(trajectory, noise, &noise_rng, &bias_rng);
+    ImuPreintegration p(Vec3::Zero(), Vec3::Zero(), core::ImuNoiseDensities{});
+    p.Integrate(StepsBetween(imu.samples, 0, trajectory.back().t_ns));
+    r[n] << core::Log(p.dR().transpose() * nominal.dR()), nominal.dP() - p.dP(),
+        nominal.dV() - p.dV(), imu.b_g.back(), imu.b_a.back();
+    S += r[n] * r[n].transpose();
+  }
+  S /= kRuns;
+  int outside = 0;
+  double worst = 0.0;
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 15; ++j) {
+      const double se = std::sqrt((Sigma(i, i) * Sigma(j, j) + Sigma(i, j) * Sigma(i, j)) / kRuns);
+      const double z = std::abs(S(i, j) - Sigma(i, j)) / se;
+      worst = std::max(worst, z);
+      outside += z > 5.0;
+    }
+  }
+  EXPECT_EQ(outside, 0) << "worst entry " << worst << " standard errors off";
+  const double se_chi2 = std::sqrt(30.0 / kRuns);
+  const double chi2_walk = MeanChiSquare(r, ImuResidualCovariance(nominal));
+  const double chi2_plain = MeanChiSquare(r, ImuResidualCovariance(plain));
+  EXPECT_NEAR(chi2_walk, 15.0, 5.0 * se_chi2);
+  EXPECT_GT(chi2_plain, 15.0 + 5.0 * se_chi2);
+  std::printf(
+      "Monte-Carlo preintegration with bias walk: worst entry %.2f standard errors, "
+      "mean r^T C^-1 r = %.3f with the walk inside, %.3f without (15 +- %.3f)\n",
+      worst, chi2_walk, chi2_plain, se_chi2);
 }
 
 }  // namespace
