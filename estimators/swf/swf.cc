@@ -56,7 +56,8 @@ class Swf::Impl {
                                                    sensors_.camera.fx);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
-    window_ = std::make_unique<Window>(sensors_, loss_.get(), options_.max_landmarks);
+    window_ = std::make_unique<Window>(
+        sensors_, loss_.get(), options_.max_landmarks * (options_.free_ended_landmarks ? 2 : 1));
   }
 
   void Initialize(const core::NavState& x0, const core::NavCovariance& P0);
@@ -72,6 +73,9 @@ class Swf::Impl {
   std::unique_ptr<PriorFactor> MarginalizeOldest();
   void AddState(int64_t t_ns, std::vector<ImuStep> steps);
   void TriangulateNew();
+  /// The landmarks that count against max_landmarks: all, or with free_ended_landmarks the
+  /// tracked ones.
+  int CountedLandmarks() const;
   int Solve();
   void KeepSolveStart();
   void RestoreSolveStart();
@@ -168,8 +172,15 @@ void Swf::Impl::AddState(int64_t t_ns, std::vector<ImuStep> steps) {
   imu_.erase(imu_.begin(), imu_.begin() + keep);
 }
 
+int Swf::Impl::CountedLandmarks() const {
+  if (!options_.free_ended_landmarks) return static_cast<int>(window_->landmarks().size());
+  int tracked = 0;
+  for (const auto& [track, l] : window_->landmarks()) tracked += window_->Tracked(track);
+  return tracked;
+}
+
 void Swf::Impl::TriangulateNew() {
-  if (static_cast<int>(window_->landmarks().size()) >= options_.max_landmarks) return;
+  if (CountedLandmarks() >= options_.max_landmarks) return;
   std::vector<std::pair<size_t, int64_t>> candidates;  // (-views, track) sorted: longest first
   for (const auto& [track, sightings] : window_->pending()) {
     if (static_cast<int>(sightings.size()) >= options_.min_track_views) {
@@ -180,7 +191,7 @@ void Swf::Impl::TriangulateNew() {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
   });
   for (const auto& [views, track] : candidates) {
-    if (static_cast<int>(window_->landmarks().size()) >= options_.max_landmarks) break;
+    if (CountedLandmarks() >= options_.max_landmarks) break;
     const std::vector<PendingSighting>& pending = window_->pending().at(track);
     std::vector<Observation> observations;
     for (const PendingSighting& p : pending) {

@@ -23,7 +23,11 @@ struct SwfOptions {
   double max_keyframe_interval_s = 0.5;    ///< time since the previous keyframe, s, (0, 100]
   int min_keyframe_tracks = 20;            ///< fewer tracks shared with it than this, [0, 100000]
   // Landmarks.
-  int max_landmarks = 100;        ///< landmarks in the window, [1, 100000]
+  int max_landmarks = 100;  ///< landmarks in the window, [1, 100000]
+  /// A landmark whose track ended (the tracker lost it, or the gate ended it) stops counting
+  /// against max_landmarks at once; it keeps its sightings until its anchor leaves, in room for
+  /// max_landmarks more. false: it holds its place until then.
+  bool free_ended_landmarks = false;
   int min_track_views = 3;        ///< window sightings a track needs to be triangulated, [2, 100]
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0

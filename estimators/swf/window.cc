@@ -33,9 +33,9 @@ void State::Set(const core::NavState& x) {
   Eigen::Map<Vec3>(motion + 6) = x.b_a;
 }
 
-Window::Window(const SensorModel& sensors, ceres::LossFunction* loss, int max_landmarks)
+Window::Window(const SensorModel& sensors, ceres::LossFunction* loss, int slots)
     : sensors_(sensors), loss_(loss) {
-  landmark_values_.assign(3 * static_cast<size_t>(max_landmarks), 0.0);
+  landmark_values_.assign(3 * static_cast<size_t>(slots), 0.0);
 }
 
 void Window::Reset(const core::NavState& x0) {

@@ -78,8 +78,8 @@ struct PendingSighting {
 class Window {
  public:
   /// sensors: the pixel residuals' camera, extrinsics and sigma; loss: theirs (nullptr: plain
-  /// least squares); both not owned and outliving the window. Room for max_landmarks landmarks.
-  Window(const SensorModel& sensors, ceres::LossFunction* loss, int max_landmarks);
+  /// least squares); both not owned and outliving the window. Room for `slots` landmarks.
+  Window(const SensorModel& sensors, ceres::LossFunction* loss, int slots);
 
   /// Empties the window into a new problem that holds one state with the values x0 (no prior).
   void Reset(const core::NavState& x0);
@@ -129,6 +129,10 @@ class Window {
   void RemoveLandmark(int64_t track_id);
   /// The track gets no more sightings.
   void EndTrack(int64_t track_id) { ended_.insert(track_id); }
+  /// True when the track is seen in the newest state and was not ended by EndTrack.
+  bool Tracked(int64_t track_id) const {
+    return states_.back()->sightings.count(track_id) && !ended_.count(track_id);
+  }
 
   /// Appends the prior, if any.
   void AppendPrior(std::vector<factors::FactorRef>* factors) const;
@@ -159,7 +163,7 @@ class Window {
   std::unique_ptr<factors::PriorFactor> prior_;
   ceres::ResidualBlockId prior_block_ = nullptr;
   int64_t next_state_id_ = 0;
-  /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), max_landmarks
+  /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), `slots`
   /// slots in one array allocated once. Their address order is thus their slot order, which
   /// depends only on the trial (free slots are reused last-freed first), so the solver's
   /// ordering (Swf's Solve) is the same on any thread and heap.

@@ -99,6 +99,50 @@ TEST(SwfTrials, TenTrialsOfTheDefaultWorldAreAccurate) {
   EXPECT_LT(Mean(ate), 0.2);
 }
 
+/// The window's landmark counts after each frame of a short noise-free trial of the default
+/// world fed to a smoother with these options.
+struct LandmarkCounts {
+  int most_in_window = 0;
+  int initialized = 0;
+};
+
+LandmarkCounts FeedShortTrial(const SwfOptions& options) {
+  const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
+  const simulation::TrialData trial = simulation::MakeTrial(world, simulation::TrialOptions{}, {});
+  Swf swf(experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
+  swf.Initialize(simulation::GroundTruth(world, trial.imu)[0], experiments::RunOptions{}.Prior());
+  LandmarkCounts counts;
+  size_t frame = 0;
+  for (const core::ImuSample& s : trial.imu.samples) {
+    if (s.t_ns > 6'000'000'000) break;
+    swf.AddImu(s);
+    while (frame < trial.frames.size() && trial.frames[frame].t_ns <= s.t_ns) {
+      swf.AddFrame(trial.frames[frame++]);
+      counts.most_in_window = std::max(counts.most_in_window, swf.WindowLandmarks());
+    }
+  }
+  counts.initialized = swf.Stats().features_initialized;
+  return counts;
+}
+
+TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
+  // With 10 landmarks allowed, today's window never holds more than 10; with
+  // free_ended_landmarks the landmarks of ended tracks (still in the window with their sightings)
+  // stop counting, so the window holds more than 10 (at most 20, its room) and more tracks
+  // become landmarks over the same frames.
+  SwfOptions options;
+  options.max_landmarks = 10;
+  const LandmarkCounts held = FeedShortTrial(options);
+  options.free_ended_landmarks = true;
+  const LandmarkCounts freed = FeedShortTrial(options);
+  EXPECT_EQ(held.most_in_window, 10);
+  EXPECT_GT(freed.most_in_window, 10);
+  EXPECT_LE(freed.most_in_window, 20);
+  EXPECT_GT(freed.initialized, held.initialized);
+  std::printf("landmarks: at most %d in the window, %d initialized; freed: %d, %d\n",
+              held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
+}
+
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   EXPECT_NE(std::find(EstimatorNames().begin(), EstimatorNames().end(), "swf"),
             EstimatorNames().end());
