@@ -70,6 +70,7 @@ class Swf::Impl {
 
  private:
   void RemoveOldest();
+  void ReanchorLeaving();
   std::unique_ptr<PriorFactor> MarginalizeOldest();
   void AddState(int64_t t_ns, std::vector<ImuStep> steps);
   void TriangulateNew();
@@ -118,12 +119,38 @@ void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 
 void Swf::Impl::RemoveOldest() {
   std::unique_ptr<PriorFactor> new_prior;
+  if (options_.reanchor_landmarks) ReanchorLeaving();
   if (options_.marginalize) new_prior = MarginalizeOldest();
   window_->RemoveOldest();
   if (options_.marginalize) {
     window_->SetPrior(std::move(new_prior));
   } else {
     window_->problem().SetParameterBlockConstant(window_->states().front()->pose);
+  }
+}
+
+void Swf::Impl::ReanchorLeaving() {
+  const State& o = *window_->states().front();
+  const core::Pose g_sc_o = factors::GetPose(o.pose) * sensors_.g_bc;
+  for (int64_t track : window_->AnchoredIn(o.id)) {
+    if (!window_->Tracked(track)) continue;
+    Landmark* l = window_->landmarks().at(track).get();
+    int64_t next = -1;
+    int others = 0;
+    for (const Sighting& s : l->sightings) {
+      if (s.state_id == o.id) continue;
+      ++others;
+      if (next < 0 || s.state_id < next) next = s.state_id;
+    }
+    if (others < 2) continue;
+    const State& a = *window_->FindState(next);
+    const Vec3 X_s = InverseDepthToPoint(Eigen::Map<const Vec3>(l->inverse_depth), g_sc_o);
+    const Vec3 X_a = (factors::GetPose(a.pose) * sensors_.g_bc).Inverse() * X_s;
+    if (!(X_a.z() > 0)) continue;
+    const Vec3 inverse_depth = PointToInverseDepth(X_a);
+    if (!inverse_depth.allFinite()) continue;
+    window_->RemoveSightingIn(l, o.id);
+    window_->Reanchor(track, a.id, inverse_depth);
   }
 }
 

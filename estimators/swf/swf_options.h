@@ -28,6 +28,10 @@ struct SwfOptions {
   /// against max_landmarks at once; it keeps its sightings until its anchor leaves, in room for
   /// max_landmarks more. false: it holds its place until then.
   bool free_ended_landmarks = false;
+  /// When the anchor state of a still-tracked landmark leaves the window, the landmark moves to
+  /// its next sighting's state and lives on (swf.h, "Re-anchoring"); the leaving state's
+  /// sighting of it is dropped. false: it is marginalized with its anchor and its track restarts.
+  bool reanchor_landmarks = false;
   int min_track_views = 3;        ///< window sightings a track needs to be triangulated, [2, 100]
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0

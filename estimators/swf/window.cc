@@ -126,6 +126,18 @@ void Window::RemoveSighting(Landmark* l, size_t k) {
   l->sightings.erase(l->sightings.begin() + k);
 }
 
+void Window::Reanchor(int64_t track_id, int64_t anchor_id, const Vec3& inverse_depth) {
+  Landmark* l = landmarks_.at(track_id).get();
+  std::vector<Sighting> old = std::move(l->sightings);
+  l->sightings.clear();
+  for (const Sighting& s : old) RemoveResidual(s.block);
+  l->anchor_id = anchor_id;
+  Eigen::Map<Vec3>(l->inverse_depth) = inverse_depth;
+  for (const Sighting& s : old) {
+    AddSighting(l, s.state_id, FindState(s.state_id)->sightings.at(track_id));
+  }
+}
+
 std::vector<factors::ImuStep> Window::DropNewest() {
   State& n = *states_.back();
   for (const auto& [track, uv] : n.sightings) {

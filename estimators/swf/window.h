@@ -121,6 +121,13 @@ class Window {
   bool AddSighting(Landmark* l, int64_t state_id, const core::Vec2& uv);
   /// Removes the k-th sighting of l.
   void RemoveSighting(Landmark* l, size_t k);
+  /// Removes l's sighting in state `state_id`, if any.
+  void RemoveSightingIn(Landmark* l, int64_t state_id);
+  /// Moves landmark `track_id` to the camera of state `anchor_id` with the values
+  /// inverse_depth (the same point, re-expressed by the caller) and rebuilds the residuals of
+  /// its sightings for the new anchor (MakeSighting); a sighting that can no longer be
+  /// evaluated is dropped.
+  void Reanchor(int64_t track_id, int64_t anchor_id, const core::Vec3& inverse_depth);
   /// Adds landmark l (its anchor, track and values set; inverse_depth pointing to the values)
   /// into a free slot with a sighting for each pending one of its track, which then stops being
   /// pending. False (nothing added) when every slot is taken.
@@ -147,8 +154,6 @@ class Window {
   void RemoveResidual(ceres::ResidualBlockId block) {
     if (block) problem_->RemoveResidualBlock(block);
   }
-  /// Removes l's sighting in state `state_id`, if any.
-  void RemoveSightingIn(Landmark* l, int64_t state_id);
   /// The IMU factor's blocks into state i: pose and motion of i - 1, then of i.
   std::vector<double*> ImuBlocks(size_t i) const;
 

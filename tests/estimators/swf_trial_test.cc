@@ -143,6 +143,20 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
               held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
 }
 
+TEST(SwfWindow, ReanchoredLandmarksOutliveTheirAnchor) {
+  // Re-anchored, a tracked point stays one landmark while states leave: over the same frames
+  // fewer tracks have to be triangulated again, and the window is never short of landmarks
+  // because of it.
+  SwfOptions options;
+  const LandmarkCounts restarted = FeedShortTrial(options);
+  options.reanchor_landmarks = true;
+  const LandmarkCounts reanchored = FeedShortTrial(options);
+  EXPECT_LT(reanchored.initialized, restarted.initialized);
+  EXPECT_GE(reanchored.most_in_window, restarted.most_in_window);
+  std::printf("initialized: %d restarting, %d re-anchored\n", restarted.initialized,
+              reanchored.initialized);
+}
+
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   EXPECT_NE(std::find(EstimatorNames().begin(), EstimatorNames().end(), "swf"),
             EstimatorNames().end());
