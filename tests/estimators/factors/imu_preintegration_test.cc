@@ -38,6 +38,22 @@ std::vector<ImuStep> RandomSteps(core::RandomStream* rng, int ticks) {
   return steps;
 }
 
+/// Entries of the sample covariance S of `runs` Gaussian draws more than 5 standard errors from
+/// Sigma's, with var(S_ij) = (Sigma_ii Sigma_jj + Sigma_ij^2) / runs; *worst gets the largest z.
+int EntriesOutside(const Eigen::MatrixXd& S, const Eigen::MatrixXd& Sigma, int runs,
+                   double* worst) {
+  int outside = 0;
+  for (Eigen::Index i = 0; i < S.rows(); ++i) {
+    for (Eigen::Index j = 0; j < S.cols(); ++j) {
+      const double se = std::sqrt((Sigma(i, i) * Sigma(j, j) + Sigma(i, j) * Sigma(i, j)) / runs);
+      const double z = std::abs(S(i, j) - Sigma(i, j)) / se;
+      *worst = std::max(*worst, z);
+      outside += z > 5.0;
+    }
+  }
+  return outside;
+}
+
 TEST(ImuPreintegration, StepsBetweenHoldsEachSampleUntilTheNext) {
   std::vector<core::ImuSample> samples(4);
   for (int k = 0; k < 4; ++k) {
@@ -151,16 +167,8 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
     chi2_sum += e.dot(Sigma_inv * e);
   }
   S /= kRuns;
-  int outside = 0;
   double worst = 0.0;
-  for (int i = 0; i < 9; ++i) {
-    for (int j = 0; j < 9; ++j) {
-      const double se = std::sqrt((Sigma(i, i) * Sigma(j, j) + Sigma(i, j) * Sigma(i, j)) / kRuns);
-      const double z = std::abs(S(i, j) - Sigma(i, j)) / se;
-      worst = std::max(worst, z);
-      outside += z > 5.0;
-    }
-  }
+  const int outside = EntriesOutside(S, Sigma, kRuns, &worst);
   EXPECT_EQ(outside, 0) << "worst entry " << worst << " standard errors off";
   const double chi2_mean = chi2_sum / kRuns;
   EXPECT_NEAR(chi2_mean, 9.0, 5.0 * std::sqrt(18.0 / kRuns));
@@ -230,16 +238,8 @@ TEST(ImuPreintegration, CovarianceWithBiasWalkMatchesTheSimulatorsImu) {
     S += r[n] * r[n].transpose();
   }
   S /= kRuns;
-  int outside = 0;
   double worst = 0.0;
-  for (int i = 0; i < 15; ++i) {
-    for (int j = 0; j < 15; ++j) {
-      const double se = std::sqrt((Sigma(i, i) * Sigma(j, j) + Sigma(i, j) * Sigma(i, j)) / kRuns);
-      const double z = std::abs(S(i, j) - Sigma(i, j)) / se;
-      worst = std::max(worst, z);
-      outside += z > 5.0;
-    }
-  }
+  const int outside = EntriesOutside(S, Sigma, kRuns, &worst);
   EXPECT_EQ(outside, 0) << "worst entry " << worst << " standard errors off";
   const double se_chi2 = std::sqrt(30.0 / kRuns);
   const double chi2_walk = MeanChiSquare(r, ImuResidualCovariance(nominal));
