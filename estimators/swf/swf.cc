@@ -56,7 +56,8 @@ class Swf::Impl {
                                                    sensors_.camera.fx);
     gate_ =
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
-    window_ = std::make_unique<Window>(sensors_, loss_.get(), options_.max_landmarks);
+    window_ = std::make_unique<Window>(
+        sensors_, loss_.get(), options_.max_landmarks * (options_.free_ended_landmarks ? 2 : 1));
   }
 
   void Initialize(const core::NavState& x0, const core::NavCovariance& P0);
@@ -69,9 +70,13 @@ class Swf::Impl {
 
  private:
   void RemoveOldest();
+  void ReanchorLeaving();
   std::unique_ptr<PriorFactor> MarginalizeOldest();
   void AddState(int64_t t_ns, std::vector<ImuStep> steps);
   void TriangulateNew();
+  /// The landmarks that count against max_landmarks: all, or with free_ended_landmarks the
+  /// tracked ones.
+  int CountedLandmarks() const;
   int Solve();
   void KeepSolveStart();
   void RestoreSolveStart();
@@ -114,12 +119,38 @@ void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 
 void Swf::Impl::RemoveOldest() {
   std::unique_ptr<PriorFactor> new_prior;
+  if (options_.reanchor_landmarks) ReanchorLeaving();
   if (options_.marginalize) new_prior = MarginalizeOldest();
   window_->RemoveOldest();
   if (options_.marginalize) {
     window_->SetPrior(std::move(new_prior));
   } else {
     window_->problem().SetParameterBlockConstant(window_->states().front()->pose);
+  }
+}
+
+void Swf::Impl::ReanchorLeaving() {
+  const State& o = *window_->states().front();
+  const core::Pose g_sc_o = factors::GetPose(o.pose) * sensors_.g_bc;
+  for (int64_t track : window_->AnchoredIn(o.id)) {
+    if (!window_->Tracked(track)) continue;
+    Landmark* l = window_->landmarks().at(track).get();
+    int64_t next = -1;
+    int others = 0;
+    for (const Sighting& s : l->sightings) {
+      if (s.state_id == o.id) continue;
+      ++others;
+      if (next < 0 || s.state_id < next) next = s.state_id;
+    }
+    if (others < 2) continue;
+    const State& a = *window_->FindState(next);
+    const Vec3 X_s = InverseDepthToPoint(Eigen::Map<const Vec3>(l->inverse_depth), g_sc_o);
+    const Vec3 X_a = (factors::GetPose(a.pose) * sensors_.g_bc).Inverse() * X_s;
+    if (!(X_a.z() > 0)) continue;
+    const Vec3 inverse_depth = PointToInverseDepth(X_a);
+    if (!inverse_depth.allFinite()) continue;
+    window_->RemoveSightingIn(l, o.id);
+    window_->Reanchor(track, a.id, inverse_depth);
   }
 }
 
@@ -155,7 +186,8 @@ void Swf::Impl::AddState(int64_t t_ns, std::vector<ImuStep> steps) {
   const std::vector<ImuStep> more = factors::StepsBetween(imu_, integrated_until_ns_, t_ns);
   steps.insert(steps.end(), more.begin(), more.end());
   const core::NavState x_prev = window_->states().back()->Nav();
-  ImuPreintegration preintegration(x_prev.b_g, x_prev.b_a, sensors_.imu);
+  ImuPreintegration preintegration(x_prev.b_g, x_prev.b_a, sensors_.imu,
+                                   options_.preintegrate_bias_walk);
   preintegration.Integrate(steps);
   core::NavState x = preintegration.Predict(x_prev, sensors_.gravity_s);
   x.t_ns = t_ns;
@@ -167,8 +199,15 @@ void Swf::Impl::AddState(int64_t t_ns, std::vector<ImuStep> steps) {
   imu_.erase(imu_.begin(), imu_.begin() + keep);
 }
 
+int Swf::Impl::CountedLandmarks() const {
+  if (!options_.free_ended_landmarks) return static_cast<int>(window_->landmarks().size());
+  int tracked = 0;
+  for (const auto& [track, l] : window_->landmarks()) tracked += window_->Tracked(track);
+  return tracked;
+}
+
 void Swf::Impl::TriangulateNew() {
-  if (static_cast<int>(window_->landmarks().size()) >= options_.max_landmarks) return;
+  if (CountedLandmarks() >= options_.max_landmarks) return;
   std::vector<std::pair<size_t, int64_t>> candidates;  // (-views, track) sorted: longest first
   for (const auto& [track, sightings] : window_->pending()) {
     if (static_cast<int>(sightings.size()) >= options_.min_track_views) {
@@ -179,7 +218,7 @@ void Swf::Impl::TriangulateNew() {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
   });
   for (const auto& [views, track] : candidates) {
-    if (static_cast<int>(window_->landmarks().size()) >= options_.max_landmarks) break;
+    if (CountedLandmarks() >= options_.max_landmarks) break;
     const std::vector<PendingSighting>& pending = window_->pending().at(track);
     std::vector<Observation> observations;
     for (const PendingSighting& p : pending) {

@@ -17,6 +17,14 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
       {"min-keyframe-tracks", &O::min_keyframe_tracks, InRange(0, 100000),
        "or when it shares fewer tracks than this with it"},
       {"max-landmarks", &O::max_landmarks, InRange(1, 100000), "landmarks in the window"},
+      {"free-ended-landmarks",
+       &O::free_ended_landmarks,
+       {},
+       "landmarks of ended tracks stop counting against max-landmarks at once"},
+      {"reanchor-landmarks",
+       &O::reanchor_landmarks,
+       {},
+       "a tracked landmark outlives its anchor (moved to its next sighting's state)"},
       {"min-track-views", &O::min_track_views, InRange(2, 100),
        "window sightings before a track is triangulated"},
       {"min-parallax-deg", &O::min_parallax_deg, InRange(1e-6, 89.9),
@@ -43,6 +51,10 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
        "re-integrate an IMU interval when b_g moved this far, rad/s"},
       {"reintegrate-accel-bias", &O::reintegrate_accel_bias, Positive(),
        "re-integrate an IMU interval when b_a moved this far, m/s^2"},
+      {"preintegrate-bias-walk",
+       &O::preintegrate_bias_walk,
+       {},
+       "IMU factors with the bias walk inside the interval and its cross-terms"},
   };
   return table;
 }

@@ -23,7 +23,15 @@ struct SwfOptions {
   double max_keyframe_interval_s = 0.5;    ///< time since the previous keyframe, s, (0, 100]
   int min_keyframe_tracks = 20;            ///< fewer tracks shared with it than this, [0, 100000]
   // Landmarks.
-  int max_landmarks = 100;        ///< landmarks in the window, [1, 100000]
+  int max_landmarks = 100;  ///< landmarks in the window, [1, 100000]
+  /// A landmark whose track ended (the tracker lost it, or the gate ended it) stops counting
+  /// against max_landmarks at once; it keeps its sightings until its anchor leaves, in room for
+  /// max_landmarks more. false: it holds its place until then.
+  bool free_ended_landmarks = false;
+  /// When the anchor state of a still-tracked landmark leaves the window, the landmark moves to
+  /// its next sighting's state and lives on (swf.h, "Re-anchoring"); the leaving state's
+  /// sighting of it is dropped. false: it is marginalized with its anchor and its track restarts.
+  bool reanchor_landmarks = false;
   int min_track_views = 3;        ///< window sightings a track needs to be triangulated, [2, 100]
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0
@@ -43,6 +51,10 @@ struct SwfOptions {
   double reintegrate_gyro_bias = 1e-3;   ///< re-integrate an IMU interval when b_g moved this far
                                          ///< from its linearization point, rad/s, > 0
   double reintegrate_accel_bias = 1e-2;  ///< likewise for b_a, m/s^2, > 0
+  /// IMU factors whiten by the covariance with the bias walk inside the interval and its
+  /// cross-terms with the bias residual (imu_preintegration.h, eq. preint_cov_walk); false: the
+  /// deltas' white-noise covariance and the walk over the interval, uncorrelated.
+  bool preintegrate_bias_walk = false;
 
   /// Every option's name, field, range and help (swf_options.cc).
   static const core::OptionTable<SwfOptions>& Table();

@@ -33,9 +33,9 @@ void State::Set(const core::NavState& x) {
   Eigen::Map<Vec3>(motion + 6) = x.b_a;
 }
 
-Window::Window(const SensorModel& sensors, ceres::LossFunction* loss, int max_landmarks)
+Window::Window(const SensorModel& sensors, ceres::LossFunction* loss, int slots)
     : sensors_(sensors), loss_(loss) {
-  landmark_values_.assign(3 * static_cast<size_t>(max_landmarks), 0.0);
+  landmark_values_.assign(3 * static_cast<size_t>(slots), 0.0);
 }
 
 void Window::Reset(const core::NavState& x0) {
@@ -124,6 +124,18 @@ void Window::RemoveSightingIn(Landmark* l, int64_t state_id) {
 void Window::RemoveSighting(Landmark* l, size_t k) {
   RemoveResidual(l->sightings[k].block);
   l->sightings.erase(l->sightings.begin() + k);
+}
+
+void Window::Reanchor(int64_t track_id, int64_t anchor_id, const Vec3& inverse_depth) {
+  Landmark* l = landmarks_.at(track_id).get();
+  std::vector<Sighting> old = std::move(l->sightings);
+  l->sightings.clear();
+  for (const Sighting& s : old) RemoveResidual(s.block);
+  l->anchor_id = anchor_id;
+  Eigen::Map<Vec3>(l->inverse_depth) = inverse_depth;
+  for (const Sighting& s : old) {
+    AddSighting(l, s.state_id, FindState(s.state_id)->sightings.at(track_id));
+  }
 }
 
 std::vector<factors::ImuStep> Window::DropNewest() {

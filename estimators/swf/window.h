@@ -78,8 +78,8 @@ struct PendingSighting {
 class Window {
  public:
   /// sensors: the pixel residuals' camera, extrinsics and sigma; loss: theirs (nullptr: plain
-  /// least squares); both not owned and outliving the window. Room for max_landmarks landmarks.
-  Window(const SensorModel& sensors, ceres::LossFunction* loss, int max_landmarks);
+  /// least squares); both not owned and outliving the window. Room for `slots` landmarks.
+  Window(const SensorModel& sensors, ceres::LossFunction* loss, int slots);
 
   /// Empties the window into a new problem that holds one state with the values x0 (no prior).
   void Reset(const core::NavState& x0);
@@ -121,6 +121,13 @@ class Window {
   bool AddSighting(Landmark* l, int64_t state_id, const core::Vec2& uv);
   /// Removes the k-th sighting of l.
   void RemoveSighting(Landmark* l, size_t k);
+  /// Removes l's sighting in state `state_id`, if any.
+  void RemoveSightingIn(Landmark* l, int64_t state_id);
+  /// Moves landmark `track_id` to the camera of state `anchor_id` with the values
+  /// inverse_depth (the same point, re-expressed by the caller) and rebuilds the residuals of
+  /// its sightings for the new anchor (MakeSighting); a sighting that can no longer be
+  /// evaluated is dropped.
+  void Reanchor(int64_t track_id, int64_t anchor_id, const core::Vec3& inverse_depth);
   /// Adds landmark l (its anchor, track and values set; inverse_depth pointing to the values)
   /// into a free slot with a sighting for each pending one of its track, which then stops being
   /// pending. False (nothing added) when every slot is taken.
@@ -129,6 +136,10 @@ class Window {
   void RemoveLandmark(int64_t track_id);
   /// The track gets no more sightings.
   void EndTrack(int64_t track_id) { ended_.insert(track_id); }
+  /// True when the track is seen in the newest state and was not ended by EndTrack.
+  bool Tracked(int64_t track_id) const {
+    return states_.back()->sightings.count(track_id) && !ended_.count(track_id);
+  }
 
   /// Appends the prior, if any.
   void AppendPrior(std::vector<factors::FactorRef>* factors) const;
@@ -143,8 +154,6 @@ class Window {
   void RemoveResidual(ceres::ResidualBlockId block) {
     if (block) problem_->RemoveResidualBlock(block);
   }
-  /// Removes l's sighting in state `state_id`, if any.
-  void RemoveSightingIn(Landmark* l, int64_t state_id);
   /// The IMU factor's blocks into state i: pose and motion of i - 1, then of i.
   std::vector<double*> ImuBlocks(size_t i) const;
 
@@ -159,7 +168,7 @@ class Window {
   std::unique_ptr<factors::PriorFactor> prior_;
   ceres::ResidualBlockId prior_block_ = nullptr;
   int64_t next_state_id_ = 0;
-  /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), max_landmarks
+  /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), `slots`
   /// slots in one array allocated once. Their address order is thus their slot order, which
   /// depends only on the trial (free slots are reused last-freed first), so the solver's
   /// ordering (Swf's Solve) is the same on any thread and heap.
