@@ -10,6 +10,7 @@ add_library(viomc_estimators
   ekf/ekf_updater.cc
   ekf/feature_initializer.cc
   factors/imu_factor.cc
+  factors/point_reprojection_factor.cc
   factors/imu_preintegration.cc
   factors/normal_equations.cc
   factors/pose_manifold.cc
@@ -19,6 +20,10 @@ add_library(viomc_estimators
   swf/swf.cc
   swf/swf_options.cc
   swf/window.cc
+  batch/batch.cc
+  batch/batch_options.cc
+  batch/time_ordered_marginals.cc
+  batch/trajectory_problem.cc
 )
 find_package(Ceres REQUIRED)
 target_link_libraries(viomc_estimators PUBLIC viomc_core Ceres::ceres)

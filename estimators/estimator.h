@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -90,6 +91,11 @@ class Estimator {
   virtual core::NavEstimate Latest() const = 0;
   /// Counters and timings so far.
   virtual EstimatorStats Stats() const = 0;
+  /// A smoother's estimate of the whole trial, asked for once after the last frame: one
+  /// estimate per frame it took, in order, each with its marginal covariance given all the
+  /// data. A causal estimator has none (the default); experiments::RunTrial judges this
+  /// trajectory instead of the Latest() ones where it exists.
+  virtual std::optional<std::vector<core::NavEstimate>> Smoothed() { return std::nullopt; }
 
  protected:
   Estimator() = default;
@@ -119,6 +125,10 @@ struct EstimatorOptions;
 
 /// Names MakeEstimator accepts, e.g. {"ekf", "swf"}.
 std::vector<std::string> EstimatorNames();
+
+/// The names a sweep runs when it is not told which: EstimatorNames() without the costly
+/// references (`batch`).
+std::vector<std::string> DefaultEstimatorNames();
 
 /// Makes the estimator `name`; throws core::InvalidInput listing the valid names for an unknown
 /// one, or naming the option for invalid options.

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "estimators/batch/batch_options.h"
 #include "estimators/ekf/ekf_options.h"
 #include "estimators/swf/swf_options.h"
 
@@ -12,6 +13,7 @@ namespace viomc::estimators {
 struct EstimatorOptions {
   ekf::EkfOptions ekf;
   swf::SwfOptions swf;
+  batch::BatchOptions batch;
 
   /// Calls f(name, title, member) for each estimator's options, in EstimatorNames() order. Each
   /// member's type has Table() and IsValid(); its options are --NAME.OPTION on the command line,
@@ -20,6 +22,7 @@ struct EstimatorOptions {
   static void ForEach(Self& self, F&& f) {
     f("ekf", "EKF", self.ekf);
     f("swf", "sliding-window smoother", self.swf);
+    f("batch", "full-batch smoother", self.batch);
   }
 
   /// True when every member is valid; otherwise says why (the message starts with the option,

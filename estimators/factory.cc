@@ -1,6 +1,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "estimators/batch/batch.h"
 #include "estimators/ekf/ekf.h"
 #include "estimators/estimator.h"
 #include "estimators/estimator_options.h"
@@ -19,7 +20,9 @@ bool EstimatorOptions::IsValid(std::string* why) const {
   return valid;
 }
 
-std::vector<std::string> EstimatorNames() { return {"ekf", "swf"}; }
+std::vector<std::string> EstimatorNames() { return {"ekf", "swf", "batch"}; }
+
+std::vector<std::string> DefaultEstimatorNames() { return {"ekf", "swf"}; }
 
 std::unique_ptr<Estimator> MakeEstimator(std::string_view name, const SensorModel& sensors,
                                          const EstimatorOptions& options) {
@@ -32,6 +35,12 @@ std::unique_ptr<Estimator> MakeEstimator(std::string_view name, const SensorMode
   if (name == "swf") {
     if (!options.swf.IsValid(&why)) throw core::InvalidInput("--swf." + why);
     return std::make_unique<swf::Swf>(sensors, options.swf);
+  }
+  if (name == "batch") {
+    if (!options.batch.IsValid(&why)) throw core::InvalidInput("--batch." + why);
+    const char* causal = options.batch.causal == batch::Causal::kSwf ? "swf" : "ekf";
+    return std::make_unique<batch::Batch>(sensors, options.batch,
+                                          MakeEstimator(causal, sensors, options));
   }
   std::string valid;
   for (const std::string& n : EstimatorNames()) valid += (valid.empty() ? "" : ", ") + n;

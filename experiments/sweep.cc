@@ -397,7 +397,7 @@ Plan MakePlan(const SweepOptions& options) {
 
 std::vector<std::string> CanonicalEstimators(const std::vector<std::string>& requested) {
   const std::vector<std::string> all = estimators::EstimatorNames();
-  if (requested.empty()) return all;
+  if (requested.empty()) return estimators::DefaultEstimatorNames();
   std::vector<std::string> out;
   for (const std::string& name : all) {
     if (std::find(requested.begin(), requested.end(), name) != requested.end()) out.push_back(name);

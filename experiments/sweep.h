@@ -41,7 +41,7 @@ enum class ProgressMode {
 /// Everything a sweep needs.
 struct SweepOptions {
   std::string preset = "quick";         ///< one of PresetNames()
-  std::vector<std::string> estimators;  ///< each one of EstimatorNames(); empty: all of them
+  std::vector<std::string> estimators;  ///< each one of EstimatorNames(); empty: the defaults
   int trials = 0;                       ///< per setting, [2, 1000000]; 0: the preset's default
   int jobs = 1;                         ///< worker threads, [1, 1024]
   uint64_t seed = 0;                    ///< master seed of the trial streams
@@ -86,7 +86,8 @@ struct SweepResult {
   std::string BriefReport() const;
 };
 
-/// The estimators of `requested` in EstimatorNames() order without repeats (all when empty).
+/// The estimators of `requested` in EstimatorNames() order without repeats (DefaultEstimatorNames()
+/// when empty).
 std::vector<std::string> CanonicalEstimators(const std::vector<std::string>& requested);
 
 /// Runs (or resumes) the sweep into `out_dir`. Throws core::InvalidInput naming the option for

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "core/time.h"
@@ -76,6 +77,27 @@ Divergence CheckDivergence(const core::NavEstimate& e, const core::NavState& tru
   return Divergence::kNone;
 }
 
+/// Replaces the record's causal estimates by the estimator's smoothed trajectory, if it has one,
+/// with the divergence checks of that trajectory.
+void JudgeSmoothed(estimators::Estimator* estimator, const std::vector<core::NavState>& truth,
+                   const RunOptions& run, TrialRecord* record) {
+  std::optional<std::vector<core::NavEstimate>> smoothed = estimator->Smoothed();
+  if (!smoothed) return;
+  record->smoothed = true;
+  record->estimates.clear();
+  record->truth.clear();
+  for (const core::NavEstimate& e : *smoothed) {
+    const core::NavState& x = truth[e.x.t_ns / core::kImuPeriodNs];
+    record->estimates.push_back(e);
+    record->truth.push_back(x);
+    std::string detail;
+    record->divergence = CheckDivergence(e, x, run.divergence_position_m, &detail);
+    record->diverged = record->divergence != Divergence::kNone;
+    record->diverged_reason = DivergenceText(record->divergence, detail);
+    if (record->diverged) break;
+  }
+}
+
 }  // namespace
 
 TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData& trial,
@@ -110,6 +132,7 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
     feed_frames_until(samples[k].t_ns);
   }
   feed_frames_until(std::numeric_limits<int64_t>::max());
+  if (!record.diverged) JudgeSmoothed(estimator.get(), truth, run, &record);
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   record.stats = estimator->Stats();

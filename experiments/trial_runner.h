@@ -32,7 +32,8 @@ struct RunOptions {
   core::NavCovariance Prior() const;
 };
 
-/// What one trial of one estimator gave: per-frame estimates and truth, and its counters.
+/// What one trial of one estimator gave: per-frame estimates and truth, and its counters. For an
+/// estimator with a Smoothed() trajectory the estimates are that trajectory.
 struct TrialRecord {
   std::vector<core::NavEstimate> estimates;  ///< one per processed frame
   std::vector<core::NavState> truth;         ///< the ground truth at the same frames
@@ -41,6 +42,7 @@ struct TrialRecord {
   bool diverged = false;        ///< divergence != Divergence::kNone
   std::string diverged_reason;  ///< DivergenceText of the divergence; "" unless diverged
   double wall_time_s = 0.0;     ///< the estimator's whole run
+  bool smoothed = false;        ///< estimates are the estimator's Smoothed() trajectory, not causal
 };
 
 /// Runs `estimator_name` on the trial. A diverging estimator stops the trial early and is

@@ -86,7 +86,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   std::string presets;
   for (const std::string& p : PresetNames()) presets += (presets.empty() ? "" : "|") + p;
   std::string all_estimators;
-  for (const std::string& e : estimators::EstimatorNames()) {
+  for (const std::string& e : estimators::DefaultEstimatorNames()) {
     all_estimators += (all_estimators.empty() ? "" : ",") + e;
   }
   auto add = desc.add_options();

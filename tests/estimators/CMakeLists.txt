@@ -10,6 +10,7 @@ viomc_add_test(viomc_ekf_updater_test SOURCES ekf_updater_test.cc LIBS viomc_exp
 viomc_add_test(viomc_factors_test
                SOURCES factors/pose_manifold_test.cc factors/imu_factor_test.cc
                        factors/reprojection_factor_test.cc factors/prior_factor_test.cc
+                       factors/point_reprojection_factor_test.cc
                LIBS viomc_estimators)
 viomc_add_test(viomc_imu_preintegration_test SOURCES factors/imu_preintegration_test.cc
                LIBS viomc_estimators)
@@ -22,3 +23,7 @@ add_dependencies(viomc_swf_trial_test viomc)
 # The noise-free EKF against a truth integrated by RK4, not by the integrator both share.
 viomc_add_test(viomc_independent_truth_test SOURCES independent_truth_test.cc
                LIBS viomc_experiments)
+# The full-batch smoother's parts (estimators/batch/).
+viomc_add_test(viomc_batch_test SOURCES batch/time_ordered_marginals_test.cc
+               LIBS viomc_estimators)
+viomc_add_test(viomc_batch_trial_test SOURCES batch/batch_trial_test.cc LIBS viomc_experiments)
