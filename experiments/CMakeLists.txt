@@ -10,6 +10,7 @@ add_library(viomc_experiments
   checkpoint.cc
   manifest.cc
   result_files.cc
+  cramer_rao.cc
 )
 target_link_libraries(viomc_experiments PUBLIC viomc_simulation viomc_estimators viomc_evaluation
                       Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
@@ -28,6 +29,7 @@ add_executable(viomc
   cli/sweep_command.cc
   cli/merge_command.cc
   cli/report_command.cc
+  cli/bound_command.cc
 )
 target_link_libraries(viomc PRIVATE viomc_experiments viomc_simulation viomc_evaluation Boost::program_options
                       nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@ int RunRun(const std::vector<std::string>& args);
 int RunSweepCommand(const std::vector<std::string>& args);
 int RunMergeCommand(const std::vector<std::string>& args);
 int RunReportCommand(const std::vector<std::string>& args);
+int RunBoundCommand(const std::vector<std::string>& args);
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
@@ -26,6 +27,8 @@ const std::vector<Command>& Commands() {
        &RunMergeCommand},
       {"report", "a sweep's box plots, estimators side by side, findings: HTML and Markdown",
        &RunReportCommand},
+      {"bound", "the Cramer-Rao bound of one setting per frame: smoothing and filtering",
+       &RunBoundCommand},
   };
   return commands;
 }

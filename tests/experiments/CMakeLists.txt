@@ -34,3 +34,4 @@ add_dependencies(viomc_report_command_test viomc)
 add_test(NAME ReportScript.Helpers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py
                  ${PROJECT_SOURCE_DIR}/experiments/report/report.py)
+viomc_add_test(viomc_cramer_rao_test SOURCES cramer_rao_test.cc LIBS viomc_experiments)
