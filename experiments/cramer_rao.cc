@@ -97,4 +97,10 @@ CramerRaoBound ComputeCramerRaoBound(const simulation::World& world,
   return bound;
 }
 
+double RmsOfTrace(const std::vector<core::NavCovariance>& P, int offset) {
+  double sum = 0.0;
+  for (const core::NavCovariance& p : P) sum += p.block<3, 3>(offset, offset).trace();
+  return P.empty() ? std::nan("") : std::sqrt(sum / P.size());
+}
+
 }  // namespace viomc::experiments

@@ -59,4 +59,8 @@ CramerRaoBound ComputeCramerRaoBound(const simulation::World& world,
                                      const simulation::TrialOptions& trial,
                                      const core::NavCovariance& P0, const BoundOptions& options);
 
+/// sqrt of the mean over P of the trace of their 3x3 block at `offset` (core::kPos: the RMS
+/// position bound, m; core::kRot: rotation, rad); NaN for none.
+double RmsOfTrace(const std::vector<core::NavCovariance>& P, int offset);
+
 }  // namespace viomc::experiments

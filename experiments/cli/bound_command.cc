@@ -32,13 +32,6 @@ void AppendRow(double t_s, const char* kind, const core::NavCovariance& P, std::
   *out += '\n';
 }
 
-/// sqrt of the mean over the covariances of the trace of their block at `offset`.
-double RmsOf(const std::vector<core::NavCovariance>& P, int offset) {
-  double sum = 0.0;
-  for (const core::NavCovariance& p : P) sum += p.block<3, 3>(offset, offset).trace();
-  return P.empty() ? NAN : std::sqrt(sum / P.size());
-}
-
 }  // namespace
 
 int RunBoundCommand(const std::vector<std::string>& args) {
@@ -99,8 +92,9 @@ int RunBoundCommand(const std::vector<std::string>& args) {
       "RMS rotation bound over frames: smoothing %.4g rad, filtering %.4g rad\n"
       "bound written to %s\n",
       bound.smoothing.size(), bound.points, bound.sightings, bound.max_front, seconds,
-      RmsOf(bound.smoothing, core::kPos), RmsOf(bound.filtering, core::kPos),
-      RmsOf(bound.smoothing, core::kRot), RmsOf(bound.filtering, core::kRot), out_dir.c_str());
+      RmsOfTrace(bound.smoothing, core::kPos), RmsOfTrace(bound.filtering, core::kPos),
+      RmsOfTrace(bound.smoothing, core::kRot), RmsOfTrace(bound.filtering, core::kRot),
+      out_dir.c_str());
   return 0;
 }
 

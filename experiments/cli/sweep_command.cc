@@ -2,6 +2,7 @@
 /// shardable and resumable (experiments/sweep.h).
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <map>
@@ -12,6 +13,7 @@
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/estimator_cli.h"
 #include "experiments/cli/scenario_options.h"
+#include "experiments/cramer_rao.h"
 #include "experiments/sweep.h"
 #include "experiments/sweep_presets.h"
 
@@ -77,6 +79,41 @@ std::string Quote(const std::string& arg) {
   return q + "'";
 }
 
+/// bound.csv of a sweep: per white-noise setting (sigma_p > 0, no drift or misattribution; each
+/// sigma_p once), the RMS over frames of the smoothing and filtering bounds of the position and
+/// rotation, sqrt(mean_k trace P_k), experiments/cramer_rao.h.
+void WriteSweepBounds(const std::string& out_dir, const SweepPreset& preset,
+                      const SweepOptions& options) {
+  const simulation::World world = simulation::MakeWorld(options.world);
+  std::string csv =
+      "setting,sigma_px,rms_position_smoothing_m,rms_position_filtering_m,"
+      "rms_rotation_smoothing_rad,rms_rotation_filtering_rad\n";
+  std::vector<double> done;
+  for (const SweepSetting& setting : preset.settings) {
+    if (!(setting.sigma_px > 0.0) || setting.drift_px > 0.0 || setting.attribution > 0.0 ||
+        std::find(done.begin(), done.end(), setting.sigma_px) != done.end()) {
+      continue;
+    }
+    done.push_back(setting.sigma_px);
+    simulation::TrialOptions trial = options.trial;
+    trial.corruption.sigma_px = setting.sigma_px;
+    const CramerRaoBound b = ComputeCramerRaoBound(world, trial, options.run.Prior(), {});
+    if (!b.ok) continue;
+    csv += setting.name + ",";
+    core::AppendNumber(&csv, setting.sigma_px);
+    for (int offset : {core::kPos, core::kRot}) {
+      for (const auto* P : {&b.smoothing, &b.filtering}) {
+        csv += ",";
+        core::AppendNumber(&csv, RmsOfTrace(*P, offset));
+      }
+    }
+    csv += "\n";
+  }
+  core::WriteFileAtomic(out_dir + "/bound.csv", csv);
+  std::cout << "Cramer-Rao bounds of " << done.size() << " white-noise settings written to "
+            << out_dir << "/bound.csv\n";
+}
+
 }  // namespace
 
 int RunSweepCommand(const std::vector<std::string>& args) {
@@ -102,6 +139,9 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   add("num-shards", po::value(&options.num_shards)->default_value(1),
       "split the trials in n shards");
   add("resume", po::bool_switch(&options.resume), "continue the sweep already in --out");
+  bool bound = false;
+  add("bound", po::bool_switch(&bound),
+      "also write bound.csv: the Cramer-Rao bound of each white-noise setting (viomc bound)");
   add("assumed-sigma-scale", po::value(&options.assumed_sigma_scale)->default_value(1.0),
       "multiplies every setting's assumed pixel noise (1: as the preset says)");
   add("checkpoint-interval", po::value(&options.checkpoint_interval_s)->default_value(5.0),
@@ -171,6 +211,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
               << "\n";
     return 130;
   }
+  if (bound && options.num_shards == 1) WriteSweepBounds(out_dir, preset, options);
   if (options.num_shards > 1) {
     std::cout << "shard " << options.shard << " of " << options.num_shards << " written to "
               << out_dir << "; combine the shards with: viomc merge --out DIR SHARD_DIR...\n";

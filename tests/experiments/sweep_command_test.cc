@@ -202,3 +202,24 @@ TEST(SweepCommand, CtrlCStopsAfterTheTrialsInFlightAndSaysHowToResume) {
 
 }  // namespace
 }  // namespace viomc::experiments
+
+namespace viomc::experiments {
+namespace {
+
+TEST(SweepCommand, BoundWritesOneRowPerWhiteNoiseSetting) {
+  // tiny: 8 settings, of which white noise only at 1 px (once plain, once inflated): one row.
+  const std::string out = TempPath("bound-sweep");
+  const auto r = RunViomc(kTiny + " --bound --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = ReadText(out + "/bound.csv");
+  std::istringstream lines(csv);
+  std::string header, row, extra;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  EXPECT_EQ(header.rfind("setting,sigma_px,rms_position_smoothing_m", 0), 0u) << header;
+  EXPECT_EQ(row.rfind("tiny-noise-p1,1,", 0), 0u) << row;
+  EXPECT_FALSE(std::getline(lines, extra)) << extra;
+}
+
+}  // namespace
+}  // namespace viomc::experiments
