@@ -129,7 +129,7 @@ std::vector<Variant> SelectVariants(const std::vector<std::string>& names,
     selected.push_back(v);
   };
   if (names.empty()) {
-    for (const std::string& b : EstimatorNames()) select({b, b, {}});
+    for (const std::string& b : DefaultEstimatorNames()) select({b, b, {}});
     for (const Variant& d : definitions) select(d);
   }
   for (const std::string& name : names) select(FindVariant(name, definitions, "estimators"));

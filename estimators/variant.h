@@ -44,8 +44,8 @@ Variant FindVariant(const std::string& name, const std::vector<Variant>& definit
 
 /// The estimators called `names` in a canonical order (each back-end in EstimatorNames() order,
 /// followed by its variants by name), without repeats. A back-end's name is itself; any other
-/// name must be defined in `definitions`, whose names must differ. Empty `names`: every back-end
-/// and every definition. Throws core::InvalidInput naming --estimators or --variant.
+/// name must be defined in `definitions`, whose names must differ. Empty `names`: the default
+/// back-ends (DefaultEstimatorNames()) and every definition. Throws core::InvalidInput naming --estimators or --variant.
 std::vector<Variant> SelectVariants(const std::vector<std::string>& names,
                                     const std::vector<Variant>& definitions);
 

@@ -43,8 +43,8 @@ enum class ProgressMode {
 /// Everything a sweep needs.
 struct SweepOptions {
   std::string preset = "quick";  ///< one of PresetNames()
-  /// Each a back-end (EstimatorNames()) or a name in `variants`; empty: every back-end and
-  /// every variant.
+  /// Each a back-end (EstimatorNames()) or a name in `variants`; empty: the default back-ends
+  /// (DefaultEstimatorNames()) and every variant.
   std::vector<std::string> estimators;
   std::vector<estimators::Variant> variants;  ///< named back-ends with option overrides
   int trials = 0;                      ///< per setting, [2, 1000000]; 0: the preset's default

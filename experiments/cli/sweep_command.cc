@@ -2,6 +2,7 @@
 /// shardable and resumable (experiments/sweep.h).
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <map>
@@ -12,6 +13,7 @@
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/estimator_cli.h"
 #include "experiments/cli/scenario_options.h"
+#include "experiments/cramer_rao.h"
 #include "experiments/sweep.h"
 #include "experiments/sweep_presets.h"
 
@@ -77,6 +79,41 @@ std::string Quote(const std::string& arg) {
   return q + "'";
 }
 
+/// bound.csv of a sweep: per white-noise setting (sigma_p > 0, no drift or misattribution; each
+/// sigma_p once), the RMS over frames of the smoothing and filtering bounds of the position and
+/// rotation, sqrt(mean_k trace P_k), experiments/cramer_rao.h.
+void WriteSweepBounds(const std::string& out_dir, const SweepPreset& preset,
+                      const SweepOptions& options) {
+  const simulation::World world = simulation::MakeWorld(options.world);
+  std::string csv =
+      "setting,sigma_px,rms_position_smoothing_m,rms_position_filtering_m,"
+      "rms_rotation_smoothing_rad,rms_rotation_filtering_rad\n";
+  std::vector<double> done;
+  for (const SweepSetting& setting : preset.settings) {
+    if (!(setting.sigma_px > 0.0) || setting.drift_px > 0.0 || setting.attribution > 0.0 ||
+        std::find(done.begin(), done.end(), setting.sigma_px) != done.end()) {
+      continue;
+    }
+    done.push_back(setting.sigma_px);
+    simulation::TrialOptions trial = options.trial;
+    trial.corruption.sigma_px = setting.sigma_px;
+    const CramerRaoBound b = ComputeCramerRaoBound(world, trial, options.run.Prior(), {});
+    if (!b.ok) continue;
+    csv += setting.name + ",";
+    core::AppendNumber(&csv, setting.sigma_px);
+    for (int offset : {core::kPos, core::kRot}) {
+      for (const auto* P : {&b.smoothing, &b.filtering}) {
+        csv += ",";
+        core::AppendNumber(&csv, RmsOfTrace(*P, offset));
+      }
+    }
+    csv += "\n";
+  }
+  core::WriteFileAtomic(out_dir + "/bound.csv", csv);
+  std::cout << "Cramer-Rao bounds of " << done.size() << " white-noise settings written to "
+            << out_dir << "/bound.csv\n";
+}
+
 }  // namespace
 
 int RunSweepCommand(const std::vector<std::string>& args) {
@@ -87,14 +124,14 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   std::string presets;
   for (const std::string& p : PresetNames()) presets += (presets.empty() ? "" : "|") + p;
   std::string all_estimators;
-  for (const std::string& e : estimators::EstimatorNames()) {
+  for (const std::string& e : estimators::DefaultEstimatorNames()) {
     all_estimators += (all_estimators.empty() ? "" : ",") + e;
   }
   auto add = desc.add_options();
   add("preset", po::value(&options.preset), ("the settings to run: " + presets).c_str());
   add("estimators", po::value(&estimators)->default_value(all_estimators),
       "comma-separated estimators to run on every trial: back-ends and --variant names (default: "
-      "every back-end and every variant)");
+      "these back-ends and every variant)");
   add("variant", po::value(&variants)->composing(),
       "NAME=BASE:OPTION=VALUE,...: the back-end BASE with other options, run as NAME on the same "
       "trials, e.g. swf-k20=swf:swf.window-size=20 (repeatable; `variant = ...` lines in "
@@ -103,6 +140,9 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   add("seed", po::value(&seed)->default_value("0"), "master seed of the trials (integer >= 0)");
   add("resume", po::bool_switch(&options.resume), "continue the sweep already in --out");
   AddTableOptions(&desc, &options);
+  bool bound = false;
+  add("bound", po::bool_switch(&bound),
+      "also write bound.csv: the Cramer-Rao bound of each white-noise setting (viomc bound)");
   AddWorldOptions(&desc, &options.world, &world_seed);
   AddTrialOptions(&desc, &options.trial);
   AddRunOptions(&desc, &options.run);
@@ -159,6 +199,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
               << "\n";
     return 130;
   }
+  if (bound && options.num_shards == 1) WriteSweepBounds(out_dir, preset, options);
   if (options.num_shards > 1) {
     std::cout << "shard " << options.shard << " of " << options.num_shards << " written to "
               << out_dir << "; combine the shards with: viomc merge --out DIR SHARD_DIR...\n";

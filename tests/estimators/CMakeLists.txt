@@ -10,6 +10,7 @@ viomc_add_test(viomc_ekf_updater_test SOURCES ekf_updater_test.cc LIBS viomc_exp
 viomc_add_test(viomc_factors_test
                SOURCES factors/pose_manifold_test.cc factors/imu_factor_test.cc
                        factors/reprojection_factor_test.cc factors/prior_factor_test.cc
+                       factors/point_reprojection_factor_test.cc
                LIBS viomc_estimators)
 viomc_add_test(viomc_imu_preintegration_test SOURCES factors/imu_preintegration_test.cc
                LIBS viomc_estimators viomc_simulation)
@@ -25,3 +26,7 @@ viomc_add_test(viomc_independent_truth_test SOURCES independent_truth_test.cc
                LIBS viomc_experiments)
 # Named variants: a back-end with option overrides.
 viomc_add_test(viomc_variant_test SOURCES variant_test.cc LIBS viomc_estimators)
+# The full-batch smoother's parts (estimators/batch/).
+viomc_add_test(viomc_batch_test SOURCES batch/time_ordered_marginals_test.cc
+               LIBS viomc_estimators)
+viomc_add_test(viomc_batch_trial_test SOURCES batch/batch_trial_test.cc LIBS viomc_experiments)

@@ -101,9 +101,9 @@ TEST(Variant, SelectionIsCanonicalWithoutRepeatsAndRefusesUnknownNames) {
   EXPECT_EQ(names(SelectVariants({"swf-k20", "swf", "ekf-b", "ekf", "ekf-a", "swf"}, defs)),
             "ekf ekf-a ekf-b swf swf-k20 ");
   EXPECT_EQ(names(SelectVariants({"swf", "ekf"}, defs)), "ekf swf ");
-  // Empty: every back-end, each followed by its variants.
+  // Empty: the default back-ends, each followed by its variants.
   std::string all, backends;
-  for (const std::string& b : EstimatorNames()) {
+  for (const std::string& b : DefaultEstimatorNames()) {
     backends += b + " ";
     all += b + " " + (b == "ekf" ? "ekf-a ekf-b " : b == "swf" ? "swf-k20 " : "");
   }
