@@ -9,6 +9,7 @@ add_library(viomc_estimators
   ekf/ekf_state.cc
   ekf/ekf_updater.cc
   ekf/feature_initializer.cc
+  ekf/feature_insertion.cc
   factors/imu_factor.cc
   factors/imu_preintegration.cc
   factors/normal_equations.cc

@@ -1,12 +1,14 @@
 #include "estimators/ekf/ekf.h"
 
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <chrono>
 #include <cmath>
 #include <unordered_map>
 
 #include "core/time.h"
 #include "estimators/ekf/ekf_updater.h"
+#include "estimators/ekf/feature_insertion.h"
 
 namespace viomc::estimators::ekf {
 
@@ -76,7 +78,15 @@ void Ekf::AddFrame(const core::FeatureFrame& f) {
   PropagateTo(f.t_ns);
   FlushCovariance();
   Update(f);
+  const bool joint = options_.insertion == Insertion::kJoint;
+  if (joint) UpdateCloneWindow();
   InsertFeatures(f);
+  if (joint) {  // sightings matter only at poses in the state
+    std::vector<int64_t> frames;
+    for (const Group& g : state_.groups) frames.push_back(g.frame);
+    std::sort(frames.begin(), frames.end());
+    initializer_.KeepSightings(frames);
+  }
   ++frame_count_;
   ++stats_.frames;
   stats_.features_in_state = static_cast<int>(state_.features.size());
@@ -114,10 +124,19 @@ void Ekf::InsertFeatures(const core::FeatureFrame& f) {
   if (free <= 0 || (free < options_.min_insert_batch && !state_.features.empty())) return;
   std::vector<int64_t> ready = initializer_.Ready();
   if (ready.empty()) return;
+  if (options_.insertion == Insertion::kJoint) {
+    InsertJoint(f, ready, free);
+    return;
+  }
   if (static_cast<int>(ready.size()) > free) ready.resize(free);
+  InsertSubfilter(f, ready);
+}
+
+void Ekf::InsertSubfilter(const core::FeatureFrame& f, const std::vector<int64_t>& ready) {
+  const core::Pose g_sc = core::Pose{state_.imu.R_sb, state_.imu.T_sb} * state_.g_bc;
   // A new group at this frame, or (when groups are at their limit) the newest group.
   if (static_cast<int>(state_.groups.size()) < options_.max_groups) {
-    AddGroup(&state_, next_group_id_++);
+    AddGroup(&state_, next_group_id_++, frame_count_);
   }
   const Group group = state_.groups.back();
   const core::Pose g_crs = (group.g_sb * state_.g_bc).Inverse();
@@ -144,7 +163,16 @@ void Ekf::InsertFeatures(const core::FeatureFrame& f) {
     core::Mat3 P_c = core::Mat3::Zero();
     P_c(0, 0) = std::pow(sigma / cam.fx, 2);
     P_c(1, 1) = std::pow(sigma / cam.fy, 2);
-    P_c(2, 2) = c.P(2, 2) * std::pow(options_.insert_log_depth_std_scale, 2);
+    double log_depth_var = c.P(2, 2);
+    if (options_.subfilter_depth_transfer) {
+      // d log z_c / d p_0 through X_c = g_cc0 X_c0(p_0): about z_0 / z_c on the log depth.
+      Mat3 d_X0_d_p0, d_pc_d_Xc;
+      PointOfLogDepth(c.p, &d_X0_d_p0);
+      LogDepthParameters(X_c, &d_pc_d_Xc);
+      const Eigen::RowVector3d J = d_pc_d_Xc.row(2) * (g_sc.Inverse() * c.g_sc0).R * d_X0_d_p0;
+      log_depth_var = J * c.P * J.transpose();
+    }
+    P_c(2, 2) = log_depth_var * std::pow(options_.insert_log_depth_std_scale, 2);
     core::Mat3 d_X_d_p, d_pr_d_X;
     const core::Vec3 X_cr = g_cr_c * PointOfLogDepth(p_c, &d_X_d_p);
     if (!(X_cr.z() > options_.min_depth)) {
@@ -163,6 +191,114 @@ void Ekf::InsertFeatures(const core::FeatureFrame& f) {
   }
   AddFeatures(&state_, new_features, new_covariances);
   // A group created for features that all failed to attach is removed again.
+  RemoveFeatures(&state_, std::vector<char>(state_.features.size(), 0));
+}
+
+double Ekf::GateQuantile(int dof) {
+  if (options_.gate_probability >= 1.0) return INFINITY;
+  if (static_cast<int>(gate_quantiles_.size()) <= dof) gate_quantiles_.resize(dof + 1, NAN);
+  double& q = gate_quantiles_[dof];
+  if (std::isnan(q)) {
+    q = boost::math::quantile(boost::math::chi_squared(dof), options_.gate_probability);
+  }
+  return q;
+}
+
+void Ekf::UpdateCloneWindow() {
+  // Clones of the frames (frame_count_ - window * stride, frame_count_] stay.
+  const int64_t oldest = frame_count_ - int64_t{options_.clone_window} * options_.clone_stride;
+  bool dropped = false;
+  for (Group& g : state_.groups) {
+    if (g.window && g.frame <= oldest) {
+      g.window = false;
+      dropped = true;
+    }
+  }
+  if (dropped) RemoveFeatures(&state_, std::vector<char>(state_.features.size(), 0));
+  if (options_.clone_window > 0 && frame_count_ % options_.clone_stride == 0) {
+    AddGroup(&state_, next_group_id_++, frame_count_);
+    state_.groups.back().window = true;
+  }
+}
+
+void Ekf::InsertJoint(const core::FeatureFrame& f, const std::vector<int64_t>& ready, int free) {
+  // The anchor: this frame's pose in the state (a clone, or a new group), or the newest group
+  // holding features when max_groups of them do.
+  auto has_features = [&](const Group& g) {
+    for (const Feature& x : state_.features) {
+      if (x.group_id == g.id) return true;
+    }
+    return false;
+  };
+  int anchored = 0;
+  for (const Group& g : state_.groups) anchored += has_features(g);
+  int64_t anchor_id = -1;
+  if (anchored < options_.max_groups) {
+    for (const Group& g : state_.groups) {
+      if (g.frame == frame_count_) anchor_id = g.id;
+    }
+    if (anchor_id < 0) {
+      AddGroup(&state_, next_group_id_++, frame_count_);
+      anchor_id = state_.groups.back().id;
+    }
+  } else {
+    for (const Group& g : state_.groups) {
+      if (has_features(g)) anchor_id = g.id;
+    }
+  }
+  std::unordered_map<int64_t, core::Vec2> uv_of_track;
+  for (const auto& o : f.features) uv_of_track.emplace(o.track_id, o.uv);
+  const double sigma2 = sensors_.assumed_sigma_px * sensors_.assumed_sigma_px;
+  const double min_depth = options_.min_depth;
+  int inserted = 0;
+  for (int64_t id : ready) {
+    if (inserted >= free) break;
+    const Candidate& c = initializer_.Get(id);
+    // Views: this frame at the current pose, then the sightings at clones and groups.
+    std::vector<InsertionView> views;
+    views.push_back({{state_.imu.R_sb, state_.imu.T_sb}, core::kRot, uv_of_track.at(id)});
+    for (const auto& [frame, uv] : c.sightings) {
+      if (frame == frame_count_) continue;
+      for (const Group& g : state_.groups) {
+        if (g.frame == frame) views.push_back({g.g_sb, g.index, uv});
+      }
+    }
+    if (views.size() < 2) continue;  // wait for sightings at poses in the state
+    const Group& anchor = *state_.FindGroup(anchor_id);
+    // Start from the subfilter's point, in the anchor's camera.
+    const core::Vec3 X_cr =
+        (anchor.g_sb * state_.g_bc).Inverse() * (c.g_sc0 * PointOfLogDepth(c.p));
+    core::Vec3 p = LogDepthParameters(X_cr);
+    Eigen::MatrixXd H_x;
+    Eigen::Matrix<double, Eigen::Dynamic, 3> H_f;
+    Eigen::VectorXd r;
+    if (!(X_cr.z() > min_depth) ||
+        !RefineFeature(views, anchor.g_sb, state_.g_bc, sensors_.camera, min_depth, &p) ||
+        !(std::exp(p.z()) >= min_depth && std::exp(p.z()) <= options_.max_depth) ||
+        !LinearizeViews(views, anchor, state_.g_bc, sensors_.camera, min_depth, p, state_.Dim(),
+                        &H_x, &H_f, &r)) {
+      initializer_.Remove(id);
+      continue;
+    }
+    const double max_d2 = GateQuantile(static_cast<int>(r.size()) - 3);
+    const LinearInitialization init = InitializeLinear(state_.P, H_x, H_f, r, sigma2, max_d2,
+                                                       std::pow(options_.max_log_depth_std, 2));
+    if (!(init.d2 <= max_d2)) {
+      ++stats_.gating_rejections;
+      initializer_.Remove(id);
+      continue;
+    }
+    if (!init.accepted) continue;  // depth not yet certain enough: try again later
+    Feature feature;
+    feature.track_id = id;
+    feature.group_id = anchor_id;
+    feature.p = p;
+    AddInitializedFeature(&state_, feature, init);
+    initializer_.Remove(id);
+    ++stats_.features_initialized;
+    ++inserted;
+  }
+  // A new group that no feature attached to is removed again (a window clone stays).
   RemoveFeatures(&state_, std::vector<char>(state_.features.size(), 0));
 }
 

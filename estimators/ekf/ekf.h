@@ -8,7 +8,10 @@
 /// Per frame: one update with every in-state feature (each gated by its own 2-dof Mahalanobis
 /// test; a rejected measurement ends its track); features whose tracks ended leave the state,
 /// empty groups with them; then tracks outside the state feed the initializer, and free slots
-/// are filled with the most confident candidates, attached to a new group cloned at this frame.
+/// are filled with qualified candidates (EkfOptions::candidate_order), attached to a group cloned
+/// at this frame: by default jointly (their sightings at poses in the state, the current one and
+/// a window of clones, give mean, covariance and cross-covariance), or XIVO-style
+/// (EkfOptions::insertion, docs/ekf.md).
 /// Not copied from XIVO: the reference-group translation Jacobian goes into the translation
 /// columns, gravity is known (no R_sg), and process noise is discretized with dt.
 #pragma once
@@ -42,6 +45,11 @@ class Ekf final : public Estimator {
   void FlushCovariance();
   void Update(const core::FeatureFrame& f);
   void InsertFeatures(const core::FeatureFrame& f);
+  void InsertSubfilter(const core::FeatureFrame& f, const std::vector<int64_t>& ready);
+  void InsertJoint(const core::FeatureFrame& f, const std::vector<int64_t>& ready, int free);
+  void UpdateCloneWindow();
+  /// chi2_dof(gate_probability), cached per dof.
+  double GateQuantile(int dof);
 
   SensorModel sensors_;
   EkfOptions options_;
@@ -54,6 +62,7 @@ class Ekf final : public Estimator {
   int64_t next_group_id_ = 0;
   FrameOrder order_;                      ///< which frames AddFrame takes
   std::vector<int64_t> rejected_tracks_;  ///< sorted: tracks ended by the gate
+  std::vector<double> gate_quantiles_;    ///< GateQuantile's cache, by dof (NaN: not yet)
   EstimatorStats stats_;
 };
 

@@ -28,6 +28,21 @@ const core::OptionTable<EkfOptions>& EkfOptions::Table() {
        "scale of the subfilter's log-depth std when a feature enters the state"},
       {"min-depth", &O::min_depth, core::Positive(), "m"},
       {"max-depth", &O::max_depth, core::CheckedAgainstAnotherField(), "m"},
+      {"insertion",
+       core::Enum(&O::insertion, {"joint", "subfilter"}),
+       {},
+       "how a feature enters the state:"},
+      {"candidate-order",
+       core::Enum(&O::candidate_order, {"oldest", "confident"}),
+       {},
+       "which qualified candidates enter first:"},
+      {"clone-window", &O::clone_window, InRange(1, 100),
+       "joint insertion: past frames whose body pose stays cloned in the state"},
+      {"clone-stride", &O::clone_stride, InRange(1, 100), "frames between two clones"},
+      {"subfilter-depth-transfer",
+       &O::subfilter_depth_transfer,
+       {},
+       "subfilter insertion: carry the log-depth variance to the current view"},
   };
   return table;
 }

@@ -8,6 +8,23 @@
 
 namespace viomc::estimators::ekf {
 
+/// How a feature enters the state (docs/ekf.md).
+enum class Insertion {
+  /// From its sightings at poses in the state (the current pose and the clones): a Gauss-Newton
+  /// estimate, then the initializing update that gives it its covariance and cross-covariance
+  /// with the state, after a chi-square check (OpenVINS' delayed initialization).
+  kJoint,
+  /// XIVO-style: the current pixel's bearing and the subfilter's log depth, uncorrelated with
+  /// the state.
+  kSubfilter,
+};
+
+/// Which qualified candidates take the free slots first.
+enum class CandidateOrder {
+  kOldest,     ///< the longest-tracked (earliest first view), ties by track id
+  kConfident,  ///< the smallest subfilter log-depth std (the XIVO-style order)
+};
+
 /// Options of `ekf`; reachable as --ekf.NAME and in the INI section [ekf].
 struct EkfOptions {
   int max_features = 60;               ///< features in the state, [1, 500]
@@ -28,6 +45,15 @@ struct EkfOptions {
   double insert_log_depth_std_scale = 1.0;
   double min_depth = 0.1;    ///< features nearer than this are not initialized, m, > 0
   double max_depth = 100.0;  ///< nor farther than this, m, > min_depth
+  Insertion insertion = Insertion::kJoint;                   ///< how a feature enters the state
+  CandidateOrder candidate_order = CandidateOrder::kOldest;  ///< who gets the free slots first
+  /// Joint insertion: body poses of this many past frames stay cloned in the state (one every
+  /// clone_stride frames), so sightings there can enter the initializing update, [1, 100].
+  int clone_window = 6;
+  int clone_stride = 3;  ///< frames between two clones, [1, 100]
+  /// Subfilter insertion: the log-depth variance taken from the first view to the current one
+  /// through d log z_c / d log z_0 (about z_0 / z_c); false uses it unchanged (as before).
+  bool subfilter_depth_transfer = false;
 
   /// Every option's name, field, range and help (ekf_options.cc).
   static const core::OptionTable<EkfOptions>& Table();

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,8 +31,10 @@ constexpr int kFeatureDim = 3;
 /// A reference pose: the body pose g_sbr cloned into the state when features were attached.
 struct Group {
   int64_t id = 0;
-  core::Pose g_sb;  ///< g_sbr
-  int index = 0;    ///< first column in P
+  core::Pose g_sb;      ///< g_sbr
+  int index = 0;        ///< first column in P
+  int64_t frame = -1;   ///< the frame counter when it was cloned
+  bool window = false;  ///< a clone of the window: kept even without features
 };
 
 /// A feature in the state: p = (x/z, y/z, log z) of its point in the camera frame of its group.
@@ -62,7 +65,7 @@ void Reindex(EkfState* state);
 
 /// Clones the current body pose (R_sb, T_sb) into a new group with id `id`, with its exact
 /// covariance and cross-covariances (the clone's error equals the pose error).
-void AddGroup(EkfState* state, int64_t id);
+void AddGroup(EkfState* state, int64_t id, int64_t frame = -1);
 
 /// Appends a feature with covariance P_ff, uncorrelated with the rest of the state.
 void AddFeature(EkfState* state, const Feature& feature, const Mat3& P_ff);
@@ -72,9 +75,40 @@ void AddFeature(EkfState* state, const Feature& feature, const Mat3& P_ff);
 void AddFeatures(EkfState* state, const std::vector<Feature>& features,
                  const std::vector<Mat3>& P_ff);
 
-/// Removes the features whose `remove` flag is set, and then every group left with no feature;
-/// drops their rows and columns of P (marginalization).
+/// Removes the features whose `remove` flag is set, and then every group left with no feature
+/// that is not a window clone; drops their rows and columns of P (marginalization).
 void RemoveFeatures(EkfState* state, const std::vector<char>& remove);
+
+/// The initializing update of a new feature (after OpenVINS' StateHelper::initialize), for its
+/// linearized sightings r = H_x dx + H_f df + n, n ~ N(0, s^2 I), with 2m rows (m >= 2 views),
+/// dx the state's error (prior P) and df the feature's (no prior):
+///   Q^T H_f = [H_f1; 0] (Householder QR),  Q^T H_x = [H_x1; H_x2],  Q^T r = [r1; r2]
+///   gate:  d^2 = r2^T (H_x2 P H_x2^T + s^2 I)^-1 r2   ~ chi-square(2m - 3)
+///   augment:  df = H_f1^-1 r1,  P_ff = H_f1^-1 (H_x1 P H_x1^T + s^2 I) H_f1^-T,
+///             P_xf = -P H_x1^T H_f1^-T
+///   then the EKF update with (H_x2, r2, s^2 I) of the augmented state [dx; df].
+/// The bottom rows do not involve df and their noise is independent of the top rows' (Q is
+/// orthogonal, the noise isotropic), so the result is the linear-Gaussian posterior of (dx, df).
+/// The gate and the feature's variances come first from the columns H_x touches (the views' poses,
+/// the anchor, the extrinsics); the (n + 3)^2 update is formed only for an accepted feature.
+struct LinearInitialization {
+  double d2 = 0.0;             ///< the gate's statistic
+  int dof = 0;                 ///< 2m - 3
+  double log_depth_var = 0.0;  ///< the feature's log-depth variance after the update
+  bool accepted = false;       ///< d2 <= max_d2 and log_depth_var <= max_log_depth_var
+  Eigen::VectorXd dx;          ///< if accepted: correction of [state; feature], size n + 3
+  Eigen::MatrixXd P;           ///< if accepted: covariance of [state; feature], (n + 3)^2
+};
+LinearInitialization InitializeLinear(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H_x,
+                                      const Eigen::Matrix<double, Eigen::Dynamic, 3>& H_f,
+                                      const Eigen::VectorXd& r, double sigma2,
+                                      double max_d2 = INFINITY,
+                                      double max_log_depth_var = INFINITY);
+
+/// Appends `feature` (at its linearization point) with the result of InitializeLinear: the
+/// augmented covariance replaces P and the correction is applied to state and feature.
+void AddInitializedFeature(EkfState* state, const Feature& feature,
+                           const LinearInitialization& init);
 
 /// Applies an error-state correction dx (size Dim()) to the nominal state.
 void ApplyCorrection(EkfState* state, const Eigen::VectorXd& dx);

@@ -42,9 +42,12 @@ FeatureInitializer::FeatureInitializer(const EkfOptions& options, const core::Pi
 void FeatureInitializer::AddFrame(int64_t frame, const core::Pose& g_sc,
                                   const std::vector<core::FeatureObservation>& observations) {
   for (const core::FeatureObservation& o : observations) {
-    Candidate& c = candidates_[o.track_id];
+    const auto [it, created] = candidates_.try_emplace(o.track_id);
+    Candidate& c = it->second;
     c.track_id = o.track_id;
+    if (created) c.first_frame = frame;
     c.last_frame = frame;
+    if (options_.insertion == Insertion::kJoint) c.sightings.emplace_back(frame, o.uv);
     if (c.initialized) {
       Update(&c, g_sc, o.uv);
       continue;
@@ -105,14 +108,27 @@ void FeatureInitializer::Update(Candidate* c, const core::Pose& g_sc, const Vec2
   ++c->updates;
 }
 
+void FeatureInitializer::KeepSightings(const std::vector<int64_t>& frames) {
+  for (auto& [id, c] : candidates_) {
+    auto& s = c.sightings;
+    s.erase(std::remove_if(s.begin(), s.end(),
+                           [&](const auto& v) {
+                             return !std::binary_search(frames.begin(), frames.end(), v.first);
+                           }),
+            s.end());
+  }
+}
+
 std::vector<int64_t> FeatureInitializer::Ready() const {
+  const bool oldest = options_.candidate_order == CandidateOrder::kOldest;
   std::vector<std::pair<double, int64_t>> ready;
   for (const auto& [id, c] : candidates_) {
     if (!c.initialized || c.updates < options_.min_subfilter_updates) continue;
     const double depth = std::exp(c.p.z());
     if (depth < options_.min_depth || depth > options_.max_depth) continue;
     const double std_log_depth = std::sqrt(c.P(2, 2));
-    if (std_log_depth <= options_.max_log_depth_std) ready.emplace_back(std_log_depth, id);
+    if (!(std_log_depth <= options_.max_log_depth_std)) continue;
+    ready.emplace_back(oldest ? static_cast<double>(c.first_frame) : std_log_depth, id);
   }
   std::sort(ready.begin(), ready.end());
   std::vector<int64_t> ids;

@@ -2,8 +2,9 @@
 /// state is a candidate; once two of its views have enough parallax, the two-view angular-error
 /// triangulation (estimators/triangulation.h) starts a per-feature 3x3 "subfilter" on
 /// p = (x/z, y/z, log z) in the camera of its first view, which every later view updates with the
-/// camera poses held fixed at the EKF's estimates. The EKF takes the candidates whose depth is
-/// most confident (smallest log-depth std).
+/// camera poses held fixed at the EKF's estimates. The EKF takes the qualified candidates in the
+/// order of EkfOptions::candidate_order. For the joint insertion each candidate also keeps its
+/// sightings (frame, pixel) at the frames whose pose is still in the state.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +23,7 @@ namespace viomc::estimators::ekf {
 /// One track's initialization state.
 struct Candidate {
   int64_t track_id = 0;
+  int64_t first_frame = 0;           ///< frame counter of its first view
   int64_t last_frame = 0;            ///< frame counter of its newest view
   std::vector<Observation> pending;  ///< views kept until triangulation succeeds
   bool initialized = false;
@@ -30,6 +32,8 @@ struct Candidate {
   core::Mat3 P = core::Mat3::Zero();  ///< its covariance
   int updates = 0;                    ///< subfilter updates applied
   int64_t rejections = 0;             ///< subfilter measurements gated out
+  /// Joint insertion: its pixels at frames whose pose is (still) in the state, oldest first.
+  std::vector<std::pair<int64_t, core::Vec2>> sightings;
 };
 
 /// The candidates of every track that is not (yet) in the state.
@@ -42,8 +46,12 @@ class FeatureInitializer {
   void AddFrame(int64_t frame, const core::Pose& g_sc,
                 const std::vector<core::FeatureObservation>& observations);
 
-  /// Track ids of the qualified candidates, most confident depth first (ties by track id).
+  /// Track ids of the qualified candidates in the order of options.candidate_order: most
+  /// confident depth first, or oldest first (ties by track id).
   std::vector<int64_t> Ready() const;
+
+  /// Joint insertion: keeps only the sightings at these frames (sorted), the poses in the state.
+  void KeepSightings(const std::vector<int64_t>& frames);
 
   /// The candidate of a track (must exist).
   const Candidate& Get(int64_t track_id) const { return candidates_.at(track_id); }

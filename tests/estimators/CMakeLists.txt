@@ -22,3 +22,5 @@ add_dependencies(viomc_swf_trial_test viomc)
 # The noise-free EKF against a truth integrated by RK4, not by the integrator both share.
 viomc_add_test(viomc_independent_truth_test SOURCES independent_truth_test.cc
                LIBS viomc_experiments)
+# The EKF's joint feature insertion against the linear-Gaussian posterior and a Monte-Carlo.
+viomc_add_test(viomc_ekf_insertion_test SOURCES ekf_insertion_test.cc LIBS viomc_estimators)
