@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/random.h"
+#include "core/so3.h"
 #include "core/time.h"
 #include "core/validation.h"
 #include "evaluation/chi_square.h"
@@ -25,6 +27,10 @@ const core::OptionTable<RunOptions>& RunOptions::Table() {
       {"prior-accel-bias-std", &O::prior_accel_bias_std, Positive(), "m/s^2"},
       {"divergence-position", &O::divergence_position_m, Positive(),
        "position error that marks a trial diverged, m"},
+      {"start-state",
+       core::Enum(&O::start_state, {"prior-draw", "truth"}),
+       {},
+       "where the estimators start: a draw of N(truth, prior) per trial, or the truth:"},
   };
   return table;
 }
@@ -50,6 +56,21 @@ estimators::SensorModel SensorsFor(const simulation::WorldOptions& world,
   s.imu = trial.imu;
   s.assumed_sigma_px = assumed_sigma_px;
   return s;
+}
+
+core::NavState DrawStartState(const core::NavState& truth, const core::NavCovariance& P0,
+                              const simulation::TrialKey& key) {
+  core::RandomStream rng(key.seed, "start_state", key.setting, key.trial);
+  Eigen::Matrix<double, core::kNavDim, 1> z;
+  for (int i = 0; i < core::kNavDim; ++i) z(i) = rng.Normal();
+  const Eigen::Matrix<double, core::kNavDim, 1> e = P0.llt().matrixL() * z;
+  core::NavState x = truth;
+  x.R_sb = truth.R_sb * core::Exp(e.segment<3>(core::kRot));
+  x.T_sb += e.segment<3>(core::kPos);
+  x.V_sb += e.segment<3>(core::kVel);
+  x.b_g += e.segment<3>(core::kBg);
+  x.b_a += e.segment<3>(core::kBa);
+  return x;
 }
 
 namespace {
@@ -87,7 +108,10 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
   record.estimates.reserve(trial.frames.size());
   record.truth.reserve(trial.frames.size());
   const auto start = std::chrono::steady_clock::now();
-  estimator->Initialize(truth[0], run.Prior());
+  const core::NavCovariance P0 = run.Prior();
+  estimator->Initialize(
+      run.start_state == StartState::kTruth ? truth[0] : DrawStartState(truth[0], P0, trial.key),
+      P0);
   size_t frame = 0;
   const auto& samples = trial.imu.samples;
   auto feed_frames_until = [&](int64_t t_ns) {

@@ -14,15 +14,22 @@
 
 namespace viomc::experiments {
 
+/// Where the estimators of a trial start.
+enum class StartState {
+  kPriorDraw,  ///< x0 ~ N(truth, P0), drawn once per trial (DrawStartState)
+  kTruth,      ///< the true state (the NEES is then biased low along unobservable directions)
+};
+
 /// How a trial is run and judged.
 struct RunOptions {
-  // Prior standard deviations of the start state (every estimator starts at the truth).
+  // Prior standard deviations of the start state.
   double prior_rotation_std = 1e-3;      ///< rad, > 0
   double prior_position_std = 1e-3;      ///< m, > 0
   double prior_velocity_std = 1e-3;      ///< m/s, > 0
   double prior_gyro_bias_std = 1e-4;     ///< rad/s, > 0
   double prior_accel_bias_std = 1e-3;    ///< m/s^2, > 0
   double divergence_position_m = 100.0;  ///< position error that marks divergence, m, > 0
+  StartState start_state = StartState::kPriorDraw;  ///< where every estimator of a trial starts
 
   /// The command-line options' names, fields, ranges and help (trial_runner.cc).
   static const core::OptionTable<RunOptions>& Table();
@@ -43,9 +50,18 @@ struct TrialRecord {
   double wall_time_s = 0.0;     ///< the estimator's whole run
 };
 
-/// Runs `estimator_name` on the trial. A diverging estimator stops the trial early and is
-/// recorded (never thrown): non-finite state, covariance not positive definite, or position error
-/// above the threshold. Throws core::InvalidInput for an unknown estimator or invalid options.
+/// The start state of a trial: truth with its error e ~ N(0, P0) in the error-state order,
+/// R_sb Exp(e_theta), T_sb + e_T, V_sb + e_V, b_g + e_bg, b_a + e_ba, e = chol(P0) z, z from the
+/// stream "start_state" of (key.seed, key.setting, key.trial) (docs/design.md section 2.5).
+/// StateError(truth, x0) is then the NEES error of a consistent start (e = -d exactly).
+core::NavState DrawStartState(const core::NavState& truth, const core::NavCovariance& P0,
+                              const simulation::TrialKey& key);
+
+/// Runs `estimator_name` on the trial, started at DrawStartState(truth, run.Prior(), trial.key)
+/// (or at the truth, run.start_state), the same x0 for every estimator of the trial. A diverging
+/// estimator stops the trial early and is recorded (never thrown): non-finite state, covariance not
+/// positive definite, or position error above the threshold. Throws core::InvalidInput for an
+/// unknown estimator or invalid options.
 TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData& trial,
                      const std::string& estimator_name, const estimators::SensorModel& sensors,
                      const estimators::EstimatorOptions& options, const RunOptions& run);

@@ -34,6 +34,7 @@ World MakeWorld(const WorldOptions& options) {
 
 TrialData MakeTrial(const World& world, const TrialOptions& options, const TrialKey& key) {
   TrialData data;
+  data.key = key;
   core::RandomStream noise(key.seed, "imu_noise", key.setting, key.trial);
   core::RandomStream bias(key.seed, "imu_bias", key.setting, key.trial);
   data.imu = SynthesizeImu(world.trajectory, options.imu, &noise, &bias);

@@ -73,6 +73,7 @@ struct TrialOptions {
 struct TrialData {
   ImuData imu;                             ///< samples at ticks 0..N-1, true biases at 0..N
   std::vector<core::FeatureFrame> frames;  ///< corrupted tracks, one per world frame
+  TrialKey key;                            ///< the key it was made with (the start-state draw)
 };
 
 /// Synthesizes one trial's IMU (streams "imu_noise", "imu_bias") and corrupted tracks.

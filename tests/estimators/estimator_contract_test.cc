@@ -41,15 +41,19 @@ const simulation::World& CorruptionWorld() {
   return world;
 }
 
-/// A trial of `world` whose estimator is told the default IMU densities and `assumed_sigma_px`.
-experiments::TrialRecord RunOn(const std::string& name, const simulation::World& world,
-                               const simulation::TrialOptions& trial_options, uint64_t seed,
-                               double assumed_sigma_px) {
+/// A trial of `world` whose estimator is told the default IMU densities and `assumed_sigma_px`,
+/// started from the trial's draw of the prior (or at the truth).
+experiments::TrialRecord RunOn(
+    const std::string& name, const simulation::World& world,
+    const simulation::TrialOptions& trial_options, uint64_t seed, double assumed_sigma_px,
+    experiments::StartState start = experiments::StartState::kPriorDraw) {
   const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, {seed, 0, 0});
+  experiments::RunOptions run;
+  run.start_state = start;
   return experiments::RunTrial(
       world, trial, name,
       experiments::SensorsFor(world.options, simulation::TrialOptions{}, assumed_sigma_px),
-      EstimatorOptions{}, experiments::RunOptions{});
+      EstimatorOptions{}, run);
 }
 
 template <typename Matrix>
@@ -106,7 +110,9 @@ class EstimatorContract : public ::testing::TestWithParam<std::string> {};
 TEST_P(EstimatorContract, NoiseFreeInputsFollowTheTruth) {
   simulation::TrialOptions o;
   o.imu = {0.0, 0.0, 0.0, 0.0};
-  const experiments::TrialRecord r = RunOn(GetParam(), ShortWorld(), o, 0, 1.0);
+  // From the truth: a draw of the prior would leave its (unobservable) position and yaw error.
+  const experiments::TrialRecord r =
+      RunOn(GetParam(), ShortWorld(), o, 0, 1.0, experiments::StartState::kTruth);
   ASSERT_FALSE(r.diverged);
   ASSERT_EQ(r.estimates.size(), ShortWorld().frames.size());
   double position = 0.0, angle = 0.0;

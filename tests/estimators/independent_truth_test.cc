@@ -34,8 +34,10 @@ TEST(IndependentTruth, NoiseFreeEkfFollowsAnRk4Truth) {
   simulation::TrialOptions trial_options;
   trial_options.imu = {0.0, 0.0, 0.0, 0.0};
   const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, {0, 0, 0});
+  RunOptions run;
+  run.start_state = StartState::kTruth;  // noise-free: the error must stay at rounding level
   const TrialRecord r = RunTrial(world, trial, "ekf", SensorsFor(world.options, trial_options, 0.1),
-                                 estimators::EstimatorOptions{}, RunOptions{});
+                                 estimators::EstimatorOptions{}, run);
   ASSERT_FALSE(r.diverged) << r.diverged_reason;
   ASSERT_GT(r.estimates.size(), 100u);
 

@@ -34,3 +34,5 @@ add_dependencies(viomc_report_command_test viomc)
 add_test(NAME ReportScript.Helpers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py
                  ${PROJECT_SOURCE_DIR}/experiments/report/report.py)
+# The trial runner's start state drawn from the prior.
+viomc_add_test(viomc_trial_runner_test SOURCES trial_runner_test.cc LIBS viomc_experiments)
