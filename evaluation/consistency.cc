@@ -40,6 +40,13 @@ Nees ComputeNees(const core::NavState& truth, const core::NavEstimate& estimate)
   Nees nees;
   nees.pose = MahalanobisSquared(e.head<6>(), estimate.P.topLeftCorner<6, 6>());
   nees.state = MahalanobisSquared(e, estimate.P.topLeftCorner<9, 9>());
+  const core::Mat3& R = estimate.x.R_sb;
+  const core::Vec3 e_s = R * e.head<3>();
+  const core::Mat3 P_s = R * estimate.P.topLeftCorner<3, 3>() * R.transpose();
+  nees.roll_pitch = MahalanobisSquared(e_s.head<2>(), P_s.topLeftCorner<2, 2>());
+  nees.yaw = MahalanobisSquared(e_s.tail<1>(), P_s.bottomRightCorner<1, 1>());
+  nees.position = MahalanobisSquared(e.segment<3>(3), estimate.P.block<3, 3>(3, 3));
+  nees.velocity = MahalanobisSquared(e.segment<3>(6), estimate.P.block<3, 3>(6, 6));
   return nees;
 }
 

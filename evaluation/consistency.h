@@ -10,6 +10,9 @@
 /// and the quadratic form e^T P^-1 e equals d^T P^-1 d.
 ///   NEES_pose  = e[0:6]^T P[0:6, 0:6]^-1 e[0:6]    (~ chi-square(6) when consistent)
 ///   NEES_state = e[0:9]^T P[0:9, 0:9]^-1 e[0:9]    (~ chi-square(9))
+/// and per block, each ~ chi-square(its dimension): position e[3:6], velocity e[6:9], and the
+/// rotation error in s, e_s = R_hat e[0:3] with covariance R_hat P[0:3, 0:3] R_hat^T, split into
+/// roll/pitch (its x, y: 2 dof) and yaw (its z, about gravity, which is along -z of s: 1 dof).
 ///
 /// Sample covariance at frame t over the N trials that reached it (the paper's eq., errors not
 /// mean-centered):
@@ -38,8 +41,12 @@ double MahalanobisSquared(const Eigen::VectorXd& e, const Eigen::MatrixXd& P);
 
 /// NEES of one estimate (NaN where its covariance block is not positive definite).
 struct Nees {
-  double pose = 0.0;   ///< 6-dof rotation + position
-  double state = 0.0;  ///< 9-dof rotation + position + velocity
+  double pose = 0.0;        ///< 6-dof rotation + position
+  double state = 0.0;       ///< 9-dof rotation + position + velocity
+  double roll_pitch = 0.0;  ///< 2 dof: the x, y components of the rotation error in s
+  double yaw = 0.0;         ///< 1 dof: its z component
+  double position = 0.0;    ///< 3 dof
+  double velocity = 0.0;    ///< 3 dof
 };
 
 /// The NEES of the estimate (with its 15x15 covariance in NavBlock order) against the truth.

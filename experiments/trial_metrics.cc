@@ -82,6 +82,14 @@ const std::vector<MetricColumn>& TrialMetricColumns() {
            kSummarized, &M::features_in_state_mean),
       Integer("gating_rejections", "measurements rejected by the gate", G::kEstimator,
               &M::gating_rejections),
+      Real("nees_roll_pitch_mean", "", "mean roll/pitch NEES over frames (2 dof)", G::kAccuracy,
+           kSummarized, &M::nees_roll_pitch_mean),
+      Real("nees_yaw_mean", "", "mean yaw NEES over frames (1 dof)", G::kAccuracy, kSummarized,
+           &M::nees_yaw_mean),
+      Real("nees_position_mean", "", "mean position NEES over frames (3 dof)", G::kAccuracy,
+           kSummarized, &M::nees_position_mean),
+      Real("nees_velocity_mean", "", "mean velocity NEES over frames (3 dof)", G::kAccuracy,
+           kSummarized, &M::nees_velocity_mean),
   };
   return columns;
 }

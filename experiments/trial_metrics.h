@@ -43,6 +43,10 @@ struct TrialMetrics {
   bool diverged = false;
   std::string diverged_reason;  ///< DivergenceText of the divergence; "" unless diverged
   double wall_time_s = 0;       ///< the estimator's whole run; not deterministic
+  /// Mean over frames of the block NEES (evaluation/consistency.h): roll/pitch (2 dof), yaw (1),
+  /// position (3), velocity (3).
+  double nees_roll_pitch_mean = 0, nees_yaw_mean = 0, nees_position_mean = 0,
+         nees_velocity_mean = 0;
 
   /// The metrics of a trial that failed before giving any: real metrics NaN, counts 0, diverged
   /// with DivergenceText(Divergence::kException, why).

@@ -157,6 +157,7 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
   }
   m.ate_se3_rmse = m.ate_posyaw_rmse = m.ate_none_rmse = m.rpe_trans_rmse = m.rpe_rot_rmse_deg =
       m.scale_factor = m.nees_pose_mean = m.nees_state_mean = m.nees_pose_in_band = nan;
+  m.nees_roll_pitch_mean = m.nees_yaw_mean = m.nees_position_mean = m.nees_velocity_mean = nan;
   if (record.estimates.size() < 3) return m;
   m.final_position_error_m = (record.estimates.back().x.T_sb - record.truth.back().T_sb).norm();
   const bool finite =
@@ -180,13 +181,28 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
                                        evaluation::ChiSquareQuantile(0.975, 6)};
   double sum_pose = 0, sum_state = 0;
   size_t n = 0, inside = 0;
+  // The block NEES, each averaged over the frames where it is finite.
+  double block_sum[4] = {0, 0, 0, 0};
+  size_t block_n[4] = {0, 0, 0, 0};
+  double TrialMetrics::*block_mean[4] = {
+      &TrialMetrics::nees_roll_pitch_mean, &TrialMetrics::nees_yaw_mean,
+      &TrialMetrics::nees_position_mean, &TrialMetrics::nees_velocity_mean};
   for (size_t i = 0; i < record.estimates.size(); ++i) {
     const evaluation::Nees nees = evaluation::ComputeNees(record.truth[i], record.estimates[i]);
+    const double blocks[4] = {nees.roll_pitch, nees.yaw, nees.position, nees.velocity};
+    for (int b = 0; b < 4; ++b) {
+      if (!std::isfinite(blocks[b])) continue;
+      block_sum[b] += blocks[b];
+      ++block_n[b];
+    }
     if (!std::isfinite(nees.pose) || !std::isfinite(nees.state)) continue;
     sum_pose += nees.pose;
     sum_state += nees.state;
     inside += nees.pose >= band.lower && nees.pose <= band.upper;
     ++n;
+  }
+  for (int b = 0; b < 4; ++b) {
+    if (block_n[b]) m.*block_mean[b] = block_sum[b] / block_n[b];
   }
   if (n) {
     m.nees_pose_mean = sum_pose / n;

@@ -247,6 +247,15 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
         if (r.estimator == manifest.estimators[e]) trials.push_back(TrialJson(r));
       }
       json entry = FrameSeriesJson(results.sums[e]);
+      // The chi-square 95% band of an average over these trials, per NEES block dimension.
+      json block_bands = json::object();
+      for (int dof : {1, 2, 3, 6}) {
+        const evaluation::ChiSquareBand band =
+            trials.empty() ? evaluation::ChiSquareBand{NAN, NAN}
+                           : evaluation::AverageNeesBand(dof, static_cast<int>(trials.size()));
+        block_bands[std::to_string(dof)] = {band.lower, band.upper};
+      }
+      entry["nees_block_bands"] = std::move(block_bands);
       entry["trials"] = std::move(trials);
       by_estimator[manifest.estimators[e]] = std::move(entry);
     }

@@ -255,5 +255,31 @@ TEST(ConsistencyTest, NeesBlocksAreTheFullQuadraticFormsOfThePoseAndStateBlocks)
   EXPECT_GT(std::abs(diagonal_only - state), 0.1 * state);
 }
 
+TEST(ConsistencyTest, BlockNeesSplitsTheRotationInTheWorldFrame) {
+  // The estimate's body is turned 90 deg about z of s, and its rotation covariance is diagonal
+  // (a, b, c) in the body: in s it is diag(b, a, c), so an error of body x (s y) is weighed by a
+  // in the roll/pitch NEES; the yaw NEES is the s-z component alone. Position and velocity are
+  // their 3x3 quadratic forms. A body-frame split (or R^T for R) would give e_x^2 / b instead.
+  core::NavEstimate estimate;
+  estimate.x.R_sb = core::Exp(Vec3(0, 0, M_PI / 2));
+  estimate.P = core::NavCovariance::Identity();
+  const double a = 4e-6, b = 1e-6, c = 9e-6;
+  estimate.P.topLeftCorner<3, 3>() = Vec3(a, b, c).asDiagonal();
+  estimate.P.block<3, 3>(3, 3) << 4, 1, 0, 1, 2, 0, 0, 0, 1;
+  estimate.P.block<3, 3>(6, 6) = 0.25 * core::Mat3::Identity();
+  Vec9 e;
+  e << 2e-3, 0, 3e-3, 1, 0, 1, 0.5, 0, 0;
+  core::NavState truth = estimate.x;  // R_hat = R Exp(e_theta), T_hat = T + e_T, V_hat = V + e_V
+  truth.R_sb = estimate.x.R_sb * core::Exp(-e.head<3>());
+  truth.T_sb = estimate.x.T_sb - e.segment<3>(3);
+  truth.V_sb = estimate.x.V_sb - e.segment<3>(6);
+  const Nees nees = ComputeNees(truth, estimate);
+  EXPECT_NEAR(nees.roll_pitch, 4e-6 / a, 1e-9);
+  EXPECT_NEAR(nees.yaw, 9e-6 / c, 1e-9);
+  // [1 0 1] [4 1 0; 1 2 0; 0 0 1]^-1 [1 0 1]^T = 2/7 + 1.
+  EXPECT_NEAR(nees.position, 2.0 / 7.0 + 1.0, 1e-9);
+  EXPECT_NEAR(nees.velocity, 1.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace viomc::evaluation

@@ -18,7 +18,8 @@ TEST(TrialMetrics, ColumnsAreTrialsCsvsInOrderWithUniqueNames) {
   EXPECT_EQ(MetricFieldsHeader(),
             ",ate_se3_rmse,ate_posyaw_rmse,ate_none_rmse,rpe_trans_rmse,rpe_rot_rmse_deg,"
             "scale_factor,nees_pose_mean,nees_state_mean,nees_pose_in_band,"
-            "final_position_error_m,frames,features_in_state_mean,gating_rejections,diverged,"
+            "final_position_error_m,frames,features_in_state_mean,gating_rejections,"
+            "nees_roll_pitch_mean,nees_yaw_mean,nees_position_mean,nees_velocity_mean,diverged,"
             "diverged_reason");
   std::set<std::string> names;
   for (const MetricColumn& c : TrialMetricColumns()) {
@@ -39,7 +40,7 @@ TEST(TrialMetrics, FieldsRoundTripAndTheReasonIsOneCsvField) {
   m.diverged_reason = "exception: a, b\nc";
   std::string text = "x";
   AppendMetricFields(m, &text);
-  EXPECT_EQ(text, "x,0.125,0,0,0,0,0,nan,0,0,0,101,0,7,1,exception: a; b;c");
+  EXPECT_EQ(text, "x,0.125,0,0,0,0,0,nan,0,0,0,101,0,7,0,0,0,0,1,exception: a; b;c");
   const auto fields = core::SplitFields(text, ',');
   ASSERT_EQ(fields.size(), MetricFieldCount() + 1);
   TrialMetrics back;
@@ -85,12 +86,27 @@ TEST(TrialMetrics, JsonListsAccuracyDivergenceCountersThenTheRun) {
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(m.ToJson());
   std::vector<std::string> keys;
   for (const auto& item : j.items()) keys.push_back(item.key());
-  const std::vector<std::string> expected = {
-      "ate_se3_rmse",           "ate_posyaw_rmse",        "ate_none_rmse",  "rpe_trans_rmse",
-      "rpe_rot_rmse_deg",       "scale_factor",           "nees_pose_mean", "nees_state_mean",
-      "nees_pose_in_band",      "final_position_error_m", "diverged",       "diverged_reason",
-      "features_in_state_mean", "gating_rejections",      "frames",         "wall_time_s",
-      "wall_time_per_frame_ms"};
+  const std::vector<std::string> expected = {"ate_se3_rmse",
+                                             "ate_posyaw_rmse",
+                                             "ate_none_rmse",
+                                             "rpe_trans_rmse",
+                                             "rpe_rot_rmse_deg",
+                                             "scale_factor",
+                                             "nees_pose_mean",
+                                             "nees_state_mean",
+                                             "nees_pose_in_band",
+                                             "final_position_error_m",
+                                             "nees_roll_pitch_mean",
+                                             "nees_yaw_mean",
+                                             "nees_position_mean",
+                                             "nees_velocity_mean",
+                                             "diverged",
+                                             "diverged_reason",
+                                             "features_in_state_mean",
+                                             "gating_rejections",
+                                             "frames",
+                                             "wall_time_s",
+                                             "wall_time_per_frame_ms"};
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["frames"], 4);
   EXPECT_EQ(j["wall_time_per_frame_ms"], 500.0);

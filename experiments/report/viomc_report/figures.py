@@ -208,6 +208,56 @@ def consistency_figures(sweep, out_dir, dpi, figures):
         save(fig, out_dir, "%s-nees" % experiment, dpi, figures)
 
 
+# The NEES blocks of the per-trial metrics: (metric, title, dimension).
+NEES_BLOCKS = [
+    ("nees_pose_mean", "pose", 6),
+    ("nees_roll_pitch_mean", "roll/pitch", 2),
+    ("nees_yaw_mean", "yaw", 1),
+    ("nees_position_mean", "position", 3),
+    ("nees_velocity_mean", "velocity", 3),
+]
+
+
+def nees_block_figures(sweep, out_dir, dpi, figures):
+    """Per setting, the mean over trials of each NEES block's per-trial mean, with the chi-square
+    95% band of an average of that many chi-square(dimension) values (shaded, per estimator)."""
+    names = {m["name"] for m in sweep.data["metrics"]}
+    if not all(metric in names for metric, _, _ in NEES_BLOCKS):
+        return
+    for experiment in EXPERIMENTS:
+        settings = [s for s in sweep.by_experiment[experiment] if s["trials_done"] > 0]
+        if not settings:
+            continue
+        fig, axes = plt.subplots(1, len(NEES_BLOCKS), figsize=(3.2 * len(NEES_BLOCKS), 3.4))
+        x = np.arange(len(settings))
+        for ax, (metric, title, dof) in zip(axes, NEES_BLOCKS):
+            for i, est in enumerate(sweep.estimators):
+                colour = sweep.colour[est]
+                cells = [s["cells"][est] for s in settings]
+                bands = [c.raw.get("nees_block_bands", {}).get(str(dof), [None, None])
+                         for c in cells]
+                lo = [np.nan if b[0] is None else b[0] for b in bands]
+                hi = [np.nan if b[1] is None else b[1] for b in bands]
+                ax.fill_between(x, lo, hi, color=colour, alpha=0.15, linewidth=0, step="mid")
+                ax.plot(x, [c.mean(metric) for c in cells], "o-", color=colour, markersize=4,
+                        linewidth=0.8, label=est)
+            ax.axhline(dof, color="black", linewidth=0.8, linestyle=":")
+            if any(np.nanmax(line.get_ydata()) > 0 for line in ax.get_lines()
+                   if np.size(line.get_ydata()) and np.any(np.isfinite(line.get_ydata()))):
+                ax.set_yscale("log")
+            ax.set_xticks(x)
+            ax.set_xticklabels([setting_label(s, experiment) for s in settings], rotation=60,
+                               fontsize=7)
+            ax.set_title("%s NEES (%d dof)" % (title, dof), fontsize=9)
+            ax.grid(which="both", alpha=0.3)
+        axes[0].legend(fontsize=7, loc="upper left")
+        fig.suptitle("%s: mean NEES per block over the trials, with the chi-square 95%% band "
+                     "of an average of that many trials (shaded; dotted: the dimension)"
+                     % TITLES[experiment], fontsize=10)
+        fig.tight_layout()
+        save(fig, out_dir, "%s-nees-blocks" % experiment, dpi, figures)
+
+
 def trajectory_figure(sweep, out_dir, dpi, figures):
     """The paper's first figure: the 3D path and the body-frame inputs."""
     traj = sweep.data["trajectory"]
@@ -249,4 +299,5 @@ def write_figures(sweep, out_dir, dpi):
     box_figures(sweep, out_dir, dpi, figures)
     attribution_figure(sweep, out_dir, dpi, figures)
     consistency_figures(sweep, out_dir, dpi, figures)
+    nees_block_figures(sweep, out_dir, dpi, figures)
     return figures
