@@ -65,6 +65,20 @@ Scene MakeScene(core::RandomStream* rng) {
   return s;
 }
 
+/// The scene's sightings linearized at the true feature (r is zero: noise-free pixels).
+struct Linearized {
+  Eigen::MatrixXd H_x;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> H_f;
+  Eigen::VectorXd r;
+};
+
+Linearized Linearize(const Scene& s) {
+  Linearized l;
+  EXPECT_TRUE(LinearizeViews(s.views, s.state.groups[s.anchor], s.state.g_bc, s.camera, 0.1, s.p,
+                             s.state.Dim(), &l.H_x, &l.H_f, &l.r));
+  return l;
+}
+
 TEST(EkfInsertion, GaussNewtonFindsTheFeatureFromNoiseFreeSightings) {
   core::RandomStream rng(3);
   const Scene s = MakeScene(&rng);
@@ -81,16 +95,13 @@ TEST(EkfInsertion, CovarianceIsTheLinearGaussianPosterior) {
   core::RandomStream rng(5);
   const Scene s = MakeScene(&rng);
   const int n = s.state.Dim();
-  Eigen::MatrixXd H_x;
-  Eigen::Matrix<double, Eigen::Dynamic, 3> H_f;
-  Eigen::VectorXd r;
-  ASSERT_TRUE(LinearizeViews(s.views, s.state.groups[s.anchor], s.state.g_bc, s.camera, 0.1, s.p, n,
-                             &H_x, &H_f, &r));
+  const Linearized l = Linearize(s);
+  Eigen::VectorXd r(l.r.size());  // pure noise: the linearization point is the truth
   for (int i = 0; i < r.size(); ++i) r(i) = kSigmaPx * rng.Normal();
   const double s2 = kSigmaPx * kSigmaPx;
-  const LinearInitialization init = InitializeLinear(s.state.P, H_x, H_f, r, s2);
+  const LinearInitialization init = InitializeLinear(s.state.P, l.H_x, l.H_f, r, s2);
   Eigen::MatrixXd H(r.size(), n + 3);
-  H << H_x, H_f;
+  H << l.H_x, l.H_f;
   Eigen::MatrixXd info = H.transpose() * H / s2;
   info.topLeftCorner(n, n) += s.state.P.inverse();
   const Eigen::MatrixXd posterior = info.inverse();
@@ -109,11 +120,7 @@ TEST(EkfInsertion, CovarianceMatchesAMonteCarloOfTheLinearizedProblem) {
   core::RandomStream rng(7);
   const Scene s = MakeScene(&rng);
   const int n = s.state.Dim();
-  Eigen::MatrixXd H_x;
-  Eigen::Matrix<double, Eigen::Dynamic, 3> H_f;
-  Eigen::VectorXd r0;
-  ASSERT_TRUE(LinearizeViews(s.views, s.state.groups[s.anchor], s.state.g_bc, s.camera, 0.1, s.p, n,
-                             &H_x, &H_f, &r0));
+  const Linearized l = Linearize(s);
   const double s2 = kSigmaPx * kSigmaPx;
   const Eigen::MatrixXd L_prior = s.state.P.llt().matrixL();
   const Vec3 df(0.003, -0.002, 0.05);
@@ -123,12 +130,12 @@ TEST(EkfInsertion, CovarianceMatchesAMonteCarloOfTheLinearizedProblem) {
   Eigen::MatrixXd P_out;
   int dof = 0;
   for (int k = 0; k < kDraws; ++k) {
-    Eigen::VectorXd z(n), noise(r0.size());
+    Eigen::VectorXd z(n), noise(l.r.size());
     for (int i = 0; i < n; ++i) z(i) = rng.Normal();
     for (int i = 0; i < noise.size(); ++i) noise(i) = kSigmaPx * rng.Normal();
     const Eigen::VectorXd dx = L_prior * z;
-    const Eigen::VectorXd r = H_x * dx + H_f * df + noise;
-    const LinearInitialization init = InitializeLinear(s.state.P, H_x, H_f, r, s2);
+    const Eigen::VectorXd r = l.H_x * dx + l.H_f * df + noise;
+    const LinearInitialization init = InitializeLinear(s.state.P, l.H_x, l.H_f, r, s2);
     Eigen::VectorXd truth(n + 3);
     truth << dx, df;
     const Eigen::VectorXd e = truth - init.dx;
