@@ -32,8 +32,11 @@ namespace fs = std::filesystem;
 using testing::RunViomc;
 using testing::TempPath;
 
+// From the truth: in 4 s trials a start drawn from the prior dominates the NEES, and a
+// mis-told pixel noise (ADeliberateDegradationFails) would no longer stand out.
 const char* kCommand =
-    "sweep --preset tiny --estimators ekf --trials 12 --duration 4 --seed 11 --world-seed 3";
+    "sweep --preset tiny --estimators ekf --trials 12 --duration 4 --seed 11 --world-seed 3 "
+    "--start-state truth";
 const char* kMetrics[] = {"ate_se3_rmse", "rpe_trans_rmse", "rpe_rot_rmse_deg",
                           "scale_factor", "nees_pose_mean", "nees_state_mean"};
 constexpr double kZ = 5.0;
