@@ -10,6 +10,7 @@ add_library(viomc_estimators
   ekf/ekf_state.cc
   ekf/ekf_updater.cc
   ekf/feature_initializer.cc
+  ekf/feature_insertion.cc
   factors/imu_factor.cc
   factors/point_reprojection_factor.cc
   factors/imu_preintegration.cc

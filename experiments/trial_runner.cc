@@ -7,6 +7,8 @@
 #include <optional>
 #include <sstream>
 
+#include "core/random.h"
+#include "core/so3.h"
 #include "core/time.h"
 #include "core/validation.h"
 #include "evaluation/chi_square.h"
@@ -26,6 +28,10 @@ const core::OptionTable<RunOptions>& RunOptions::Table() {
       {"prior-accel-bias-std", &O::prior_accel_bias_std, Positive(), "m/s^2"},
       {"divergence-position", &O::divergence_position_m, Positive(),
        "position error that marks a trial diverged, m"},
+      {"start-state",
+       core::Enum(&O::start_state, {"prior-draw", "truth"}),
+       {},
+       "where the estimators start: a draw of N(truth, prior) per trial, or the truth:"},
   };
   return table;
 }
@@ -51,6 +57,21 @@ estimators::SensorModel SensorsFor(const simulation::WorldOptions& world,
   s.imu = trial.imu;
   s.assumed_sigma_px = assumed_sigma_px;
   return s;
+}
+
+core::NavState DrawStartState(const core::NavState& truth, const core::NavCovariance& P0,
+                              const simulation::TrialKey& key) {
+  core::RandomStream rng(key.seed, "start_state", key.setting, key.trial);
+  Eigen::Matrix<double, core::kNavDim, 1> z;
+  for (int i = 0; i < core::kNavDim; ++i) z(i) = rng.Normal();
+  const Eigen::Matrix<double, core::kNavDim, 1> e = P0.llt().matrixL() * z;
+  core::NavState x = truth;
+  x.R_sb = truth.R_sb * core::Exp(e.segment<3>(core::kRot));
+  x.T_sb += e.segment<3>(core::kPos);
+  x.V_sb += e.segment<3>(core::kVel);
+  x.b_g += e.segment<3>(core::kBg);
+  x.b_a += e.segment<3>(core::kBa);
+  return x;
 }
 
 namespace {
@@ -109,7 +130,10 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
   record.estimates.reserve(trial.frames.size());
   record.truth.reserve(trial.frames.size());
   const auto start = std::chrono::steady_clock::now();
-  estimator->Initialize(truth[0], run.Prior());
+  const core::NavCovariance P0 = run.Prior();
+  estimator->Initialize(
+      run.start_state == StartState::kTruth ? truth[0] : DrawStartState(truth[0], P0, trial.key),
+      P0);
   size_t frame = 0;
   const auto& samples = trial.imu.samples;
   auto feed_frames_until = [&](int64_t t_ns) {
@@ -156,6 +180,7 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
   }
   m.ate_se3_rmse = m.ate_posyaw_rmse = m.ate_none_rmse = m.rpe_trans_rmse = m.rpe_rot_rmse_deg =
       m.scale_factor = m.nees_pose_mean = m.nees_state_mean = m.nees_pose_in_band = nan;
+  m.nees_roll_pitch_mean = m.nees_yaw_mean = m.nees_position_mean = m.nees_velocity_mean = nan;
   if (record.estimates.size() < 3) return m;
   m.final_position_error_m = (record.estimates.back().x.T_sb - record.truth.back().T_sb).norm();
   const bool finite =
@@ -179,13 +204,28 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
                                        evaluation::ChiSquareQuantile(0.975, 6)};
   double sum_pose = 0, sum_state = 0;
   size_t n = 0, inside = 0;
+  // The block NEES, each averaged over the frames where it is finite.
+  double block_sum[4] = {0, 0, 0, 0};
+  size_t block_n[4] = {0, 0, 0, 0};
+  double TrialMetrics::*block_mean[4] = {
+      &TrialMetrics::nees_roll_pitch_mean, &TrialMetrics::nees_yaw_mean,
+      &TrialMetrics::nees_position_mean, &TrialMetrics::nees_velocity_mean};
   for (size_t i = 0; i < record.estimates.size(); ++i) {
     const evaluation::Nees nees = evaluation::ComputeNees(record.truth[i], record.estimates[i]);
+    const double blocks[4] = {nees.roll_pitch, nees.yaw, nees.position, nees.velocity};
+    for (int b = 0; b < 4; ++b) {
+      if (!std::isfinite(blocks[b])) continue;
+      block_sum[b] += blocks[b];
+      ++block_n[b];
+    }
     if (!std::isfinite(nees.pose) || !std::isfinite(nees.state)) continue;
     sum_pose += nees.pose;
     sum_state += nees.state;
     inside += nees.pose >= band.lower && nees.pose <= band.upper;
     ++n;
+  }
+  for (int b = 0; b < 4; ++b) {
+    if (block_n[b]) m.*block_mean[b] = block_sum[b] / block_n[b];
   }
   if (n) {
     m.nees_pose_mean = sum_pose / n;

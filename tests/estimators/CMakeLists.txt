@@ -30,3 +30,5 @@ viomc_add_test(viomc_variant_test SOURCES variant_test.cc LIBS viomc_estimators)
 viomc_add_test(viomc_batch_test SOURCES batch/time_ordered_marginals_test.cc
                LIBS viomc_estimators)
 viomc_add_test(viomc_batch_trial_test SOURCES batch/batch_trial_test.cc LIBS viomc_experiments)
+# The EKF's joint feature insertion against the linear-Gaussian posterior and a Monte-Carlo.
+viomc_add_test(viomc_ekf_insertion_test SOURCES ekf_insertion_test.cc LIBS viomc_estimators)

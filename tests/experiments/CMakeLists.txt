@@ -36,3 +36,5 @@ add_test(NAME ReportScript.Helpers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py
                  ${PROJECT_SOURCE_DIR}/experiments/report/report.py)
 viomc_add_test(viomc_cramer_rao_test SOURCES cramer_rao_test.cc LIBS viomc_experiments)
+# The trial runner's start state drawn from the prior.
+viomc_add_test(viomc_trial_runner_test SOURCES trial_runner_test.cc LIBS viomc_experiments)
