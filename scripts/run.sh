@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's main job: set up and build, then run the quick Monte-Carlo sweep (8 settings of
-# the paper's four experiments, 6 trials of 15 s) for every available estimator on all cores.
+# the paper's four experiments, 6 trials of 15 s) for the default estimators (ekf, swf) on all cores.
 # Output: out/quick (replaced on each run): manifest.json, trials.csv, summary.csv, stats/;
 # then its report, out/quick-report: index.html, report.md, figures/ (viomc report).
 # Extra arguments go to `viomc sweep` (e.g. --trials 10).
