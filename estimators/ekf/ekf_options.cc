@@ -1,6 +1,7 @@
 #include "estimators/ekf/ekf_options.h"
 
 #include "core/validation.h"
+#include "estimators/landmark_options.h"
 
 namespace viomc::estimators::ekf {
 
@@ -50,7 +51,7 @@ const core::OptionTable<EkfOptions>& EkfOptions::Table() {
 bool EkfOptions::IsValid(std::string* why) const {
   return core::CheckOptions(Table(), *this, why) &&
          core::CheckRange("min-insert-batch", min_insert_batch, 1, max_features, why) &&
-         core::CheckRange("max-depth", max_depth, min_depth * (1 + 1e-9), 1e9, why);
+         CheckDepthRange(min_depth, max_depth, why);
 }
 
 }  // namespace viomc::estimators::ekf

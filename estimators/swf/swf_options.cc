@@ -1,6 +1,6 @@
 #include "estimators/swf/swf_options.h"
 
-#include "core/validation.h"
+#include "estimators/landmark_options.h"
 
 namespace viomc::estimators::swf {
 
@@ -8,60 +8,57 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
   using core::InRange;
   using core::Positive;
   using O = SwfOptions;
-  static const core::OptionTable<SwfOptions> table = {
-      {"window-size", &O::window_size, InRange(2, 100), "states in the window K"},
-      {"min-keyframe-parallax-px", &O::min_keyframe_parallax_px, InRange(0, 1000),
-       "keep a frame as keyframe at this mean rotation-compensated parallax, px (0: every frame)"},
-      {"max-keyframe-interval", &O::max_keyframe_interval_s, InRange(1e-6, 100),
-       "or when this long after the previous keyframe, s"},
-      {"min-keyframe-tracks", &O::min_keyframe_tracks, InRange(0, 100000),
-       "or when it shares fewer tracks than this with it"},
-      {"max-landmarks", &O::max_landmarks, InRange(1, 100000), "landmarks in the window"},
-      {"free-ended-landmarks",
-       &O::free_ended_landmarks,
-       {},
-       "landmarks of ended tracks stop counting against max-landmarks at once"},
-      {"reanchor-landmarks",
-       &O::reanchor_landmarks,
-       {},
-       "a tracked landmark outlives its anchor (moved to its next sighting's state)"},
-      {"min-track-views", &O::min_track_views, InRange(2, 100),
-       "window sightings before a track is triangulated"},
-      {"min-parallax-deg", &O::min_parallax_deg, InRange(1e-6, 89.9),
-       "parallax for two-view triangulation, deg"},
-      {"min-depth", &O::min_depth, Positive(), "m"},
-      {"max-depth", &O::max_depth, core::CheckedAgainstAnotherField(), "m"},
-      {"loss",
-       core::Enum(&O::loss, {"huber", "cauchy", "none"}),
-       {},
-       "robust loss of the pixel residuals:"},
-      {"loss-scale", &O::loss_scale, InRange(1e-9, 1e6),
-       "where the loss bends, in units of the assumed pixel sigma"},
-      {"gate-probability", &O::gate_probability, InRange(1e-9, 1.0),
-       "chi-square probability of the post-solve test (1 disables it)"},
-      {"marginalize",
-       &O::marginalize,
-       {},
-       "marginalize the oldest state into a prior (false: drop it)"},
-      {"linear-solver", core::Enum(&O::linear_solver, {"dense-schur", "sparse-schur"}), {}, ""},
-      {"max-iterations", &O::max_iterations, InRange(1, 1000), "solver iterations per frame"},
-      {"function-tolerance", &O::function_tolerance, InRange(1e-16, 1.0),
-       "stop when an iteration lowers the cost by less than this fraction"},
-      {"reintegrate-gyro-bias", &O::reintegrate_gyro_bias, Positive(),
-       "re-integrate an IMU interval when b_g moved this far, rad/s"},
-      {"reintegrate-accel-bias", &O::reintegrate_accel_bias, Positive(),
-       "re-integrate an IMU interval when b_a moved this far, m/s^2"},
-      {"preintegrate-bias-walk",
-       &O::preintegrate_bias_walk,
-       {},
-       "IMU factors with the bias walk inside the interval and its cross-terms"},
-  };
+  static const core::OptionTable<SwfOptions> table = [] {
+    core::OptionTable<SwfOptions> rows = {
+        {"window-size", &O::window_size, InRange(2, 100), "states in the window K"},
+        {"min-keyframe-parallax-px", &O::min_keyframe_parallax_px, InRange(0, 1000),
+         "keep a frame as keyframe at this mean rotation-compensated parallax, px (0: every "
+         "frame)"},
+        {"max-keyframe-interval", &O::max_keyframe_interval_s, InRange(1e-6, 100),
+         "or when this long after the previous keyframe, s"},
+        {"min-keyframe-tracks", &O::min_keyframe_tracks, InRange(0, 100000),
+         "or when it shares fewer tracks than this with it"},
+        {"max-landmarks", &O::max_landmarks, InRange(1, 100000), "landmarks in the window"},
+        {"free-ended-landmarks",
+         &O::free_ended_landmarks,
+         {},
+         "landmarks of ended tracks stop counting against max-landmarks at once"},
+        {"reanchor-landmarks",
+         &O::reanchor_landmarks,
+         {},
+         "a tracked landmark outlives its anchor (moved to its next sighting's state)"},
+        {"min-track-views", &O::min_track_views, InRange(2, 100),
+         "window sightings before a track is triangulated"},
+    };
+    AppendLandmarkOptions(&rows);
+    const core::OptionTable<SwfOptions> rest = {
+        {"gate-probability", &O::gate_probability, InRange(1e-9, 1.0),
+         "chi-square probability of the post-solve test (1 disables it)"},
+        {"marginalize",
+         &O::marginalize,
+         {},
+         "marginalize the oldest state into a prior (false: drop it)"},
+        {"linear-solver", core::Enum(&O::linear_solver, {"dense-schur", "sparse-schur"}), {}, ""},
+        {"max-iterations", &O::max_iterations, InRange(1, 1000), "solver iterations per frame"},
+        {"function-tolerance", &O::function_tolerance, InRange(1e-16, 1.0),
+         "stop when an iteration lowers the cost by less than this fraction"},
+        {"reintegrate-gyro-bias", &O::reintegrate_gyro_bias, Positive(),
+         "re-integrate an IMU interval when b_g moved this far, rad/s"},
+        {"reintegrate-accel-bias", &O::reintegrate_accel_bias, Positive(),
+         "re-integrate an IMU interval when b_a moved this far, m/s^2"},
+        {"preintegrate-bias-walk",
+         &O::preintegrate_bias_walk,
+         {},
+         "IMU factors with the bias walk inside the interval and its cross-terms"},
+    };
+    rows.insert(rows.end(), rest.begin(), rest.end());
+    return rows;
+  }();
   return table;
 }
 
 bool SwfOptions::IsValid(std::string* why) const {
-  return core::CheckOptions(Table(), *this, why) &&
-         core::CheckRange("max-depth", max_depth, min_depth * (1 + 1e-9), 1e9, why);
+  return core::CheckOptions(Table(), *this, why) && CheckDepthRange(min_depth, max_depth, why);
 }
 
 }  // namespace viomc::estimators::swf
