@@ -134,15 +134,16 @@ std::map<std::string, std::vector<std::string>> RowsByEstimator(const std::strin
 TEST_F(SweepTest, VariantsArePairedWithTheirBaseAndPinnedByTheManifest) {
   const int features = estimators::ekf::EkfOptions{}.max_features;
   SweepOptions o = Tiny();
+  o.trials = 2;  // 3 settings x 2 trials x 3 estimators: short enough for the sanitizer run
   o.estimators = {"ekf-same", "ekf", "ekf-few"};
   o.variants = {
       estimators::ParseVariant("ekf-same=ekf:ekf.max-features=" + std::to_string(features)),
       estimators::ParseVariant("ekf-few=ekf:ekf.max-features=8")};
   const SweepResult r = RunSweep(Dir("one"), o);
-  EXPECT_EQ(r.estimator_trials, 36);
+  EXPECT_EQ(r.estimator_trials, 18);
   const auto rows = RowsByEstimator(ReadText(Dir("one") + "/trials.csv"));
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows.at("ekf").size(), 12u);
+  EXPECT_EQ(rows.at("ekf").size(), 6u);
   EXPECT_EQ(rows.at("ekf"), rows.at("ekf-same"));
   EXPECT_NE(rows.at("ekf"), rows.at("ekf-few"));
   EXPECT_EQ(ReadText(Dir("one") + "/stats/tiny-noise-p1.ekf.csv"),
@@ -156,13 +157,10 @@ TEST_F(SweepTest, VariantsArePairedWithTheirBaseAndPinnedByTheManifest) {
   EXPECT_NE(manifest.find("\"ekf-few.base\": \"ekf\""), std::string::npos);
   EXPECT_NE(manifest.find("\"ekf-same.gate-probability\""), std::string::npos);
 
-  SweepOptions two = o;
-  two.jobs = 2;
-  RunSweep(Dir("two"), two);
-  ExpectSameFiles(Dir("one"), Dir("two"));
   std::vector<std::string> shards;
   for (int s = 0; s < 2; ++s) {
     SweepOptions shard = o;
+    shard.jobs = 2;
     shard.shard = s;
     shard.num_shards = 2;
     RunSweep(Dir("shard" + std::to_string(s)), shard);
