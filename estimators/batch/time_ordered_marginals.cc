@@ -188,8 +188,13 @@ bool Eliminate(LiveMatrix* A, int key, double ridge, Column* column, bool* regul
     B.middleRows(r, A->Dim(k)) = A->Block(k, key);
     r += A->Dim(k);
   }
-  // L_Sv = B L_vv^-T.
-  column->L_Sv = llt.matrixL().solve(B.transpose()).transpose();
+  // L_Sv = B L_vv^-T (Eigen's triangular solve reads element (0, 0) even of an empty right-hand
+  // side, so a variable that nothing else shares skips it).
+  if (m == 0) {
+    column->L_Sv.resize(0, d);
+  } else {
+    column->L_Sv = llt.matrixL().solve(B.transpose()).transpose();
+  }
   static thread_local MatrixXd U;
   U.setZero(A->Used(), d);
   r = 0;
