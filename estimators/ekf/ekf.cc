@@ -29,7 +29,9 @@ Ekf::Ekf(const SensorModel& sensors, const EkfOptions& options)
 
 void Ekf::Initialize(const core::NavState& x0, const core::NavCovariance& P0) {
   state_ = EkfState();
+  inserted_.clear();
   state_.imu = x0;
+  state_.imu_fej = {x0.R_sb, x0.T_sb, x0.V_sb};
   state_.g_bc = sensors_.g_bc;
   state_.P = Eigen::MatrixXd::Zero(kCoreDim, kCoreDim);
   state_.P.topLeftCorner<kImuDim, kImuDim>() = P0;
@@ -45,8 +47,11 @@ void Ekf::PropagateTo(int64_t t_ns) {
   const double dt = core::ToSeconds(t_ns - state_.imu.t_ns);
   core::ImuSample held = last_sample_;
   held.t_ns = state_.imu.t_ns;
-  const ImuTransition tr = PropagateImu(&state_.imu, held, dt, sensors_.gravity_s, sensors_.imu);
+  const ImuTransition tr =
+      PropagateImu(&state_.imu, held, dt, sensors_.gravity_s, sensors_.imu,
+                   options_.first_estimate_jacobians ? &state_.imu_fej : nullptr);
   state_.imu.t_ns = t_ns;
+  state_.imu_fej = {state_.imu.R_sb, state_.imu.T_sb, state_.imu.V_sb};
   auto P_II = state_.P.topLeftCorner<kImuDim, kImuDim>();
   P_II = (tr.Phi * P_II * tr.Phi.transpose() + tr.Q).eval();
   Phi_pending_ = (tr.Phi * Phi_pending_).eval();
@@ -190,8 +195,18 @@ void Ekf::InsertSubfilter(const core::FeatureFrame& f, const std::vector<int64_t
     ++stats_.features_initialized;
   }
   AddFeatures(&state_, new_features, new_covariances);
+  for (size_t j = state_.features.size() - new_features.size(); j < state_.features.size(); ++j) {
+    RecordInsertion(j);
+  }
   // A group created for features that all failed to attach is removed again.
   RemoveFeatures(&state_, std::vector<char>(state_.features.size(), 0));
+}
+
+void Ekf::RecordInsertion(size_t j) {
+  const Feature& feature = state_.features[j];
+  const int w = feature.index + 2;
+  inserted_.push_back(
+      {feature.track_id, state_.FindGroup(feature.group_id)->t_ns, feature.p.z(), state_.P(w, w)});
 }
 
 double Ekf::GateQuantile(int dof) {
@@ -256,11 +271,14 @@ void Ekf::InsertJoint(const core::FeatureFrame& f, const std::vector<int64_t>& r
     const Candidate& c = initializer_.Get(id);
     // Views: this frame at the current pose, then the sightings at clones and groups.
     std::vector<InsertionView> views;
-    views.push_back({{state_.imu.R_sb, state_.imu.T_sb}, core::kRot, uv_of_track.at(id)});
+    views.push_back({{state_.imu.R_sb, state_.imu.T_sb},
+                     {state_.imu_fej.R_sb, state_.imu_fej.T_sb},
+                     core::kRot,
+                     uv_of_track.at(id)});
     for (const auto& [frame, uv] : c.sightings) {
       if (frame == frame_count_) continue;
       for (const Group& g : state_.groups) {
-        if (g.frame == frame) views.push_back({g.g_sb, g.index, uv});
+        if (g.frame == frame) views.push_back({g.g_sb, g.g_sb_fej, g.index, uv});
       }
     }
     if (views.size() < 2) continue;  // wait for sightings at poses in the state
@@ -276,7 +294,7 @@ void Ekf::InsertJoint(const core::FeatureFrame& f, const std::vector<int64_t>& r
         !RefineFeature(views, anchor.g_sb, state_.g_bc, sensors_.camera, min_depth, &p) ||
         !(std::exp(p.z()) >= min_depth && std::exp(p.z()) <= options_.max_depth) ||
         !LinearizeViews(views, anchor, state_.g_bc, sensors_.camera, min_depth, p, state_.Dim(),
-                        &H_x, &H_f, &r)) {
+                        options_.first_estimate_jacobians, &H_x, &H_f, &r)) {
       initializer_.Remove(id);
       continue;
     }
@@ -294,6 +312,7 @@ void Ekf::InsertJoint(const core::FeatureFrame& f, const std::vector<int64_t>& r
     feature.group_id = anchor_id;
     feature.p = p;
     AddInitializedFeature(&state_, feature, init);
+    RecordInsertion(state_.features.size() - 1);
     initializer_.Remove(id);
     ++stats_.features_initialized;
     ++inserted;

@@ -26,6 +26,14 @@
 
 namespace viomc::estimators::ekf {
 
+/// A feature as it entered the state (diagnostics: the insertion's log-depth NEES, docs/ekf.md).
+struct InsertedFeature {
+  int64_t track_id = 0;
+  int64_t anchor_t_ns = 0;     ///< time of its group's pose
+  double log_depth = 0.0;      ///< log z in its group's camera, the state's value on entry
+  double log_depth_var = 0.0;  ///< its variance in P on entry
+};
+
 /// The XIVO-style EKF.
 class Ekf final : public Estimator {
  public:
@@ -39,6 +47,8 @@ class Ekf final : public Estimator {
 
   /// The full state, for tests and diagnostics.
   const EkfState& state() const { return state_; }
+  /// Every feature that entered the state, in order.
+  const std::vector<InsertedFeature>& inserted() const { return inserted_; }
 
  private:
   void PropagateTo(int64_t t_ns);
@@ -48,6 +58,8 @@ class Ekf final : public Estimator {
   void InsertSubfilter(const core::FeatureFrame& f, const std::vector<int64_t>& ready);
   void InsertJoint(const core::FeatureFrame& f, const std::vector<int64_t>& ready, int free);
   void UpdateCloneWindow();
+  /// Appends the state's feature j to inserted_.
+  void RecordInsertion(size_t j);
   /// chi2_dof(gate_probability), cached per dof.
   double GateQuantile(int dof);
 
@@ -64,6 +76,7 @@ class Ekf final : public Estimator {
   std::vector<int64_t> rejected_tracks_;  ///< sorted: tracks ended by the gate
   std::vector<double> gate_quantiles_;    ///< GateQuantile's cache, by dof (NaN: not yet)
   EstimatorStats stats_;
+  std::vector<InsertedFeature> inserted_;
 };
 
 }  // namespace viomc::estimators::ekf

@@ -44,6 +44,10 @@ const core::OptionTable<EkfOptions>& EkfOptions::Table() {
        &O::subfilter_depth_transfer,
        {},
        "subfilter insertion: carry the log-depth variance to the current view"},
+      {"first-estimate-jacobians",
+       &O::first_estimate_jacobians,
+       {},
+       "evaluate pose Jacobians at each pose's first estimate (FEJ): no information on yaw"},
   };
   return table;
 }

@@ -54,6 +54,11 @@ struct EkfOptions {
   /// Subfilter insertion: the log-depth variance taken from the first view to the current one
   /// through d log z_c / d log z_0 (about z_0 / z_c); false uses it unchanged (as before).
   bool subfilter_depth_transfer = false;
+  /// First-estimate Jacobians (docs/ekf.md): the propagation's rotation columns, the update's and
+  /// the joint insertion's pose Jacobians at each pose's first estimate (before any correction),
+  /// residuals at the current estimate, so that no update informs global yaw; false evaluates
+  /// every Jacobian at the current estimate (as before).
+  bool first_estimate_jacobians = false;
 
   /// Every option's name, field, range and help (ekf_options.cc).
   static const core::OptionTable<EkfOptions>& Table();

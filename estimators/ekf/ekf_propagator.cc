@@ -14,7 +14,8 @@ using core::Mat3;
 using core::Vec3;
 
 ImuTransition PropagateImu(core::NavState* x, const core::ImuSample& s, double dt,
-                           const Vec3& gravity_s, const core::ImuNoiseDensities& noise) {
+                           const Vec3& gravity_s, const core::ImuNoiseDensities& noise,
+                           const core::Kinematics* fej_start) {
   const Vec3 w = s.gyro - x->b_g;
   const Vec3 a = s.accel - x->b_a;
   const Vec3 phi = w * dt;
@@ -49,6 +50,13 @@ ImuTransition PropagateImu(core::NavState* x, const core::ImuSample& s, double d
 
   const core::Kinematics next =
       core::IntegrateImuStep({x->R_sb, x->T_sb, x->V_sb}, w, a, dt, gravity_s);
+  if (fej_start) {
+    const core::Kinematics& x0 = *fej_start;
+    F.block<3, 3>(kRot, kRot) = next.R_sb.transpose() * x0.R_sb;
+    F.block<3, 3>(kVel, kRot) = -core::Hat(next.V_sb - x0.V_sb - gravity_s * dt) * x0.R_sb;
+    F.block<3, 3>(kPos, kRot) =
+        -core::Hat(next.T_sb - x0.T_sb - x0.V_sb * dt - 0.5 * gravity_s * dt2) * x0.R_sb;
+  }
   x->R_sb = next.R_sb;
   x->T_sb = next.T_sb;
   x->V_sb = next.V_sb;

@@ -57,7 +57,9 @@ void AddGroup(EkfState* state, int64_t id, int64_t frame) {
   Group g;
   g.id = id;
   g.g_sb = {state->imu.R_sb, state->imu.T_sb};
+  g.g_sb_fej = {state->imu_fej.R_sb, state->imu_fej.T_sb};
   g.frame = frame;
+  g.t_ns = state->imu.t_ns;
   state->groups.push_back(g);
   Reindex(state);
 }

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/imu_integration.h"
 #include "core/so3.h"
 #include "core/types.h"
 
@@ -32,8 +33,10 @@ constexpr int kFeatureDim = 3;
 struct Group {
   int64_t id = 0;
   core::Pose g_sb;      ///< g_sbr
+  core::Pose g_sb_fej;  ///< g_sbr's first estimate: the current pose's when it was cloned
   int index = 0;        ///< first column in P
   int64_t frame = -1;   ///< the frame counter when it was cloned
+  int64_t t_ns = 0;     ///< the time of the cloned pose
   bool window = false;  ///< a clone of the window: kept even without features
 };
 
@@ -48,6 +51,9 @@ struct Feature {
 /// Nominal state, reference groups, features, and the joint error covariance.
 struct EkfState {
   core::NavState imu;
+  /// The current pose and velocity's first estimate: as propagated, before this frame's
+  /// corrections (first-estimate Jacobians, EkfOptions::first_estimate_jacobians).
+  core::Kinematics imu_fej;
   core::Pose g_bc;
   std::vector<Group> groups;
   std::vector<Feature> features;
@@ -64,7 +70,8 @@ struct EkfState {
 void Reindex(EkfState* state);
 
 /// Clones the current body pose (R_sb, T_sb) into a new group with id `id`, with its exact
-/// covariance and cross-covariances (the clone's error equals the pose error).
+/// covariance and cross-covariances (the clone's error equals the pose error); its first
+/// estimate is the pose's (imu_fej).
 void AddGroup(EkfState* state, int64_t id, int64_t frame = -1);
 
 /// Appends a feature with covariance P_ff, uncorrelated with the rest of the state.

@@ -20,6 +20,7 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
 
   const int n = state_.Dim();
   const core::Pose g_sb{state_.imu.R_sb, state_.imu.T_sb};
+  const core::Pose g_sb_fej{state_.imu_fej.R_sb, state_.imu_fej.T_sb};
   const double sigma2 = sensors_.assumed_sigma_px * sensors_.assumed_sigma_px;
   const double gate =
       options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
@@ -43,8 +44,13 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
     const Group* group = state_.FindGroup(feature.group_id);
     core::Vec2 predicted;
     FeatureJacobians J;
+    // Residual at the estimate; Jacobians there or (FEJ) at the poses' first estimates.
+    const bool fej = options_.first_estimate_jacobians;
+    core::Vec2 predicted_fej;
     if (!PredictFeature(feature.p, group->g_sb, g_sb, state_.g_bc, sensors_.camera, &predicted,
-                        &J)) {
+                        fej ? nullptr : &J) ||
+        (fej && !PredictFeature(feature.p, group->g_sb_fej, g_sb_fej, state_.g_bc, sensors_.camera,
+                                &predicted_fej, &J))) {
       remove[j] = 1;
       continue;
     }

@@ -69,7 +69,7 @@ bool RefineFeature(const std::vector<InsertionView>& views, const core::Pose& g_
 
 bool LinearizeViews(const std::vector<InsertionView>& views, const Group& anchor,
                     const core::Pose& g_bc, const core::PinholeCamera& camera, double min_depth,
-                    const core::Vec3& p, int n, Eigen::MatrixXd* H_x,
+                    const core::Vec3& p, int n, bool first_estimates, Eigen::MatrixXd* H_x,
                     Eigen::Matrix<double, Eigen::Dynamic, 3>* H_f, Eigen::VectorXd* r) {
   const int rows = 2 * static_cast<int>(views.size());
   H_x->setZero(rows, n);
@@ -79,7 +79,15 @@ bool LinearizeViews(const std::vector<InsertionView>& views, const Group& anchor
     const InsertionView& v = views[i];
     core::Vec2 uv;
     FeatureJacobians J;
-    if (!PredictFeature(p, anchor.g_sb, v.g_sb, g_bc, camera, &uv, &J, min_depth)) return false;
+    if (!PredictFeature(p, anchor.g_sb, v.g_sb, g_bc, camera, &uv, first_estimates ? nullptr : &J,
+                        min_depth)) {
+      return false;
+    }
+    core::Vec2 uv_fej;
+    if (first_estimates &&
+        !PredictFeature(p, anchor.g_sb_fej, v.g_sb_fej, g_bc, camera, &uv_fej, &J, min_depth)) {
+      return false;
+    }
     const int row = 2 * static_cast<int>(i);
     H_x->block<2, 6>(row, v.column) += J.d_uv_d_pose;
     H_x->block<2, 6>(row, anchor.index) += J.d_uv_d_group;

@@ -20,8 +20,9 @@ namespace viomc::estimators::ekf {
 
 /// One sighting at a pose in the state.
 struct InsertionView {
-  core::Pose g_sb;  ///< the body pose, the filter's estimate
-  int column = 0;   ///< its first column in P (core::kRot for the current pose)
+  core::Pose g_sb;      ///< the body pose, the filter's estimate
+  core::Pose g_sb_fej;  ///< its first estimate (Group::g_sb_fej, EkfState::imu_fej)
+  int column = 0;       ///< its first column in P (core::kRot for the current pose)
   core::Vec2 uv = core::Vec2::Zero();
 };
 
@@ -32,10 +33,12 @@ bool RefineFeature(const std::vector<InsertionView>& views, const core::Pose& g_
                    core::Vec3* p);
 
 /// The stacked r (2m), H_x (2m x n, n = P's size, extrinsics at kExtrinsicsOffset) and H_f
-/// (2m x 3) at p; false when a view's point is not in front of its camera.
+/// (2m x 3) at p; false when a view's point is not in front of its camera. With
+/// first_estimates, H_x and H_f are evaluated at the poses' first estimates (the views' and the
+/// anchor's g_sb_fej), r always at their estimates.
 bool LinearizeViews(const std::vector<InsertionView>& views, const Group& anchor,
                     const core::Pose& g_bc, const core::PinholeCamera& camera, double min_depth,
-                    const core::Vec3& p, int n, Eigen::MatrixXd* H_x,
+                    const core::Vec3& p, int n, bool first_estimates, Eigen::MatrixXd* H_x,
                     Eigen::Matrix<double, Eigen::Dynamic, 3>* H_f, Eigen::VectorXd* r);
 
 }  // namespace viomc::estimators::ekf

@@ -32,3 +32,6 @@ viomc_add_test(viomc_batch_test SOURCES batch/time_ordered_marginals_test.cc
 viomc_add_test(viomc_batch_trial_test SOURCES batch/batch_trial_test.cc LIBS viomc_experiments)
 # The EKF's joint feature insertion against the linear-Gaussian posterior and a Monte-Carlo.
 viomc_add_test(viomc_ekf_insertion_test SOURCES ekf_insertion_test.cc LIBS viomc_estimators)
+# The EKF's information along the unobservable directions, with and without FEJ.
+viomc_add_test(viomc_ekf_observability_test SOURCES ekf_observability_test.cc
+               LIBS viomc_experiments)

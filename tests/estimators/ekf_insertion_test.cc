@@ -58,7 +58,7 @@ Scene MakeScene(core::RandomStream* rng) {
   auto view = [&](const core::Pose& g_sb, int column) {
     core::Vec2 uv;
     EXPECT_TRUE(PredictFeature(s.p, anchor.g_sb, g_sb, s.state.g_bc, s.camera, &uv));
-    s.views.push_back({g_sb, column, uv});
+    s.views.push_back({g_sb, g_sb, column, uv});
   };
   view({s.state.imu.R_sb, s.state.imu.T_sb}, core::kRot);
   for (const Group& g : s.state.groups) view(g.g_sb, g.index);
@@ -75,7 +75,7 @@ struct Linearized {
 Linearized Linearize(const Scene& s) {
   Linearized l;
   EXPECT_TRUE(LinearizeViews(s.views, s.state.groups[s.anchor], s.state.g_bc, s.camera, 0.1, s.p,
-                             s.state.Dim(), &l.H_x, &l.H_f, &l.r));
+                             s.state.Dim(), false, &l.H_x, &l.H_f, &l.r));
   return l;
 }
 

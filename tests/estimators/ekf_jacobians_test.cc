@@ -2,6 +2,8 @@
 /// measurement (pose, extrinsics, group, feature).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "core/imu_integration.h"
 #include "core/random.h"
 #include "estimators/ekf/ekf_measurement.h"
@@ -65,6 +67,41 @@ TEST(EkfPropagator, TransitionMatchesNumericJacobianOfTheIntegrator) {
       EXPECT_TRUE(MatricesNear(tr.Phi, NumericJacobian(f, Eigen::VectorXd::Zero(15)), 1e-7))
           << "dt " << dt;
     }
+  }
+}
+
+TEST(EkfPropagator, FirstEstimateTransitionMapsTheYawDirectionExactly) {
+  // ekf_propagator.h: from a first estimate x0' (a corrected start x0 moved by ~1e-2), the FEJ
+  // rotation columns send the yaw direction about gravity at x0',
+  // (R0'^T e_g, e_g x T0', e_g x V0'), to the one at the end x1 to rounding, which the
+  // current-point transition does not (its error is of the order of the correction); and with
+  // x0' = x0 they are the current-point blocks (the numeric Jacobian above).
+  core::RandomStream rng(3);
+  const Vec3 g(0, 0, -9.81), e_g = -g.normalized();
+  auto yaw = [&](const core::Kinematics& x) {
+    Eigen::Matrix<double, 15, 1> n = Eigen::Matrix<double, 15, 1>::Zero();
+    n << x.R_sb.transpose() * e_g, e_g.cross(x.T_sb), e_g.cross(x.V_sb), Vec3::Zero(), Vec3::Zero();
+    return n;
+  };
+  for (int trial = 0; trial < 5; ++trial) {
+    core::NavState x0;
+    core::ImuSample s;
+    RandomStateAndSample(&rng, &x0, &s);
+    const double dt = 0.0025;
+    Eigen::VectorXd d(15);
+    for (int i = 0; i < 15; ++i) d(i) = 1e-2 * rng.Normal();
+    const core::NavState x_fej = Perturbed(x0, d);
+    const core::Kinematics fej{x_fej.R_sb, x_fej.T_sb, x_fej.V_sb};
+    core::NavState x1 = x0, x1_current = x0, x1_same = x0;
+    const ImuTransition tr = PropagateImu(&x1, s, dt, g, core::ImuNoiseDensities{}, &fej);
+    const ImuTransition current = PropagateImu(&x1_current, s, dt, g, core::ImuNoiseDensities{});
+    const core::Kinematics start{x0.R_sb, x0.T_sb, x0.V_sb};
+    const ImuTransition same = PropagateImu(&x1_same, s, dt, g, core::ImuNoiseDensities{}, &start);
+    const auto n1 = yaw({x1.R_sb, x1.T_sb, x1.V_sb});
+    EXPECT_LT((tr.Phi * yaw(fej) - n1).norm(), 1e-12 * n1.norm());
+    EXPECT_GT((current.Phi * yaw(fej) - n1).norm(), 1e-6 * n1.norm());
+    EXPECT_TRUE(MatricesNear(same.Phi, current.Phi, 1e-12));
+    EXPECT_TRUE(MatricesNear(tr.Q, current.Q, 0.0));  // the noise columns are not changed
   }
 }
 

@@ -4,12 +4,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "core/time.h"
+#include "estimators/ekf/ekf.h"
 #include "evaluation/chi_square.h"
 #include "evaluation/consistency.h"
 #include "experiments/trial_runner.h"
+#include "tests/testing/feed_trial.h"
 
 namespace viomc::experiments {
 namespace {
@@ -112,6 +116,79 @@ TEST(EkfTrials, ConsistentAndAccurateAtQuarterPixel) {
               100.0 * inside, band.lower, band.upper);
   EXPECT_GE(mean, band.lower);
   EXPECT_LE(mean, band.upper);
+}
+
+/// The log-depth NEES of the features as they entered the state, over trials of `world`.
+struct InsertionNees {
+  double mean = 0.0;     ///< mean over features of (w - w_true)^2 / var(w)
+  double above_9 = 0.0;  ///< fraction of features with NEES > 9 (0.27 % for a consistent one)
+  size_t features = 0;
+};
+
+InsertionNees InsertionLogDepthNees(const simulation::World& world,
+                                    const estimators::ekf::EkfOptions& options, double sigma_px,
+                                    int trials) {
+  // Truth: each track's point (the perfect tracker's bookkeeping) in the true camera at the time
+  // of the feature's group.
+  std::unordered_map<int64_t, int> point_of_track;
+  for (const simulation::PerfectFrame& f : world.frames) {
+    for (const simulation::PerfectObservation& o : f.observations) {
+      point_of_track.emplace(o.track_id, o.point_id);
+    }
+  }
+  simulation::TrialOptions trial_options;
+  trial_options.corruption.sigma_px = sigma_px;
+  const estimators::SensorModel sensors = SensorsFor(world.options, trial_options, sigma_px);
+  InsertionNees nees;
+  size_t above_9 = 0;
+  for (int seed = 0; seed < trials; ++seed) {
+    const simulation::TrialData trial =
+        simulation::MakeTrial(world, trial_options, {static_cast<uint64_t>(seed), 0, 0});
+    estimators::ekf::Ekf ekf(sensors, options);
+    const std::vector<core::NavState> truth = simulation::GroundTruth(world, trial.imu);
+    const core::NavCovariance P0 = RunOptions{}.Prior();
+    ekf.Initialize(DrawStartState(truth[0], P0, trial.key), P0);
+    testing::FeedTrial(trial, &ekf, [] {});
+    for (const estimators::ekf::InsertedFeature& f : ekf.inserted()) {
+      const core::NavState& x = truth[f.anchor_t_ns / core::kImuPeriodNs];
+      const core::Pose g_sc = core::Pose{x.R_sb, x.T_sb} * sensors.g_bc;
+      const core::Vec3 X_c = g_sc.Inverse() * world.points[point_of_track.at(f.track_id)];
+      const double e = f.log_depth - std::log(X_c.z());
+      const double d2 = e * e / f.log_depth_var;
+      nees.mean += d2;
+      above_9 += d2 > 9.0;
+      ++nees.features;
+    }
+  }
+  nees.mean /= nees.features;
+  nees.above_9 = static_cast<double>(above_9) / nees.features;
+  return nees;
+}
+
+TEST(EkfTrials, InsertedFeaturesHaveAConsistentLogDepth) {
+  // Issue 17's mechanism at low noise: the XIVO-style insertion (subfilter, confident first)
+  // gives features a log depth whose variance ignores the pose errors, and picks the
+  // overconfident ones (log-depth NEES 9.2 of 1 at 0.25 px in the issue); the joint insertion
+  // gives the linear-Gaussian posterior (EkfInsertion.*), so its NEES is ~1. Features inserted
+  // at one frame share the pose errors, so they are not independent draws: the bound is the
+  // issue's 30 % around the dimension, not the chi-square band of the feature count.
+  // 20 s of the default world, 4 trials.
+  simulation::WorldOptions world_options;
+  world_options.trajectory.duration_s = 20.0;
+  const simulation::World world = simulation::MakeWorld(world_options);
+  estimators::ekf::EkfOptions joint, xivo;
+  xivo.insertion = estimators::ekf::Insertion::kSubfilter;
+  xivo.candidate_order = estimators::ekf::CandidateOrder::kConfident;
+  for (double sigma : {0.25, 1.0, 2.5}) {
+    const InsertionNees a = InsertionLogDepthNees(world, joint, sigma, 4);
+    const InsertionNees b = InsertionLogDepthNees(world, xivo, sigma, 4);
+    std::printf(
+        "%.2f px: insertion log-depth NEES joint %.3f (%zu features, %.1f %% > 9), subfilter "
+        "%.3f (%zu, %.1f %% > 9)\n",
+        sigma, a.mean, a.features, 100.0 * a.above_9, b.mean, b.features, 100.0 * b.above_9);
+    EXPECT_GT(a.mean, 0.7) << sigma;
+    EXPECT_LT(a.mean, 1.3) << sigma;
+  }
 }
 
 }  // namespace
