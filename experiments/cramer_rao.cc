@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/text_io.h"
 #include "core/time.h"
 #include "estimators/factors/imu_preintegration.h"
 
@@ -95,6 +96,40 @@ CramerRaoBound ComputeCramerRaoBound(const simulation::World& world,
   bound.smoothing = m.smoothed;
   bound.filtering = m.filtered;
   return bound;
+}
+
+namespace {
+
+/// One bound.csv row: time, kind, the pose's standard deviations and traces.
+void AppendRow(int64_t t_ns, const char* kind, const core::NavCovariance& P, std::string* out) {
+  core::AppendNumber(out, core::ToSeconds(t_ns));
+  *out += ',';
+  *out += kind;
+  for (int i = 0; i < 6; ++i) {
+    *out += ',';
+    core::AppendNumber(out, std::sqrt(P(i, i)));
+  }
+  for (double trace : {P.block<3, 3>(core::kRot, core::kRot).trace(),
+                       P.block<3, 3>(core::kPos, core::kPos).trace()}) {
+    *out += ',';
+    core::AppendNumber(out, trace);
+  }
+  *out += '\n';
+}
+
+}  // namespace
+
+std::string FormatBoundCsv(const CramerRaoBound& bound) {
+  std::string csv =
+      "t_s,kind,std_rot_x_rad,std_rot_y_rad,std_rot_z_rad,std_pos_x_m,std_pos_y_m,std_pos_z_m,"
+      "trace_rot_rad2,trace_pos_m2\n";
+  for (size_t i = 0; i < bound.smoothing.size(); ++i) {
+    AppendRow(bound.frame_t_ns[i], "smoothing", bound.smoothing[i], &csv);
+  }
+  for (size_t i = 0; i < bound.filtering.size(); ++i) {
+    AppendRow(bound.filter_t_ns[i], "filtering", bound.filtering[i], &csv);
+  }
+  return csv;
 }
 
 double RmsOfTrace(const std::vector<core::NavCovariance>& P, int offset) {

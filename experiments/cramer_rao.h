@@ -59,6 +59,11 @@ CramerRaoBound ComputeCramerRaoBound(const simulation::World& world,
                                      const simulation::TrialOptions& trial,
                                      const core::NavCovariance& P0, const BoundOptions& options);
 
+/// bound.csv of `viomc bound` and the sweep's bound/SETTING.csv: one line per frame of each bound,
+/// `t_s,kind,std_rot_x_rad,std_rot_y_rad,std_rot_z_rad,std_pos_x_m,std_pos_y_m,std_pos_z_m,
+/// trace_rot_rad2,trace_pos_m2`, kind `smoothing` (every frame) then `filtering` (the grid).
+std::string FormatBoundCsv(const CramerRaoBound& bound);
+
 /// sqrt of the mean over P of the trace of their 3x3 block at `offset` (core::kPos: the RMS
 /// position bound, m; core::kRot: rotation, rad); NaN for none.
 double RmsOfTrace(const std::vector<core::NavCovariance>& P, int offset);

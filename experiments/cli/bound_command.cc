@@ -1,11 +1,9 @@
 /// `viomc bound`: the Cramer-Rao bound of one setting (experiments/cramer_rao.h), per frame.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "core/text_io.h"
-#include "core/time.h"
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/estimator_cli.h"
 #include "experiments/cli/scenario_options.h"
@@ -13,26 +11,6 @@
 #include "experiments/trial_runner.h"
 
 namespace viomc::experiments {
-namespace {
-
-/// One bound.csv row: time, kind, the pose's standard deviations and traces.
-void AppendRow(double t_s, const char* kind, const core::NavCovariance& P, std::string* out) {
-  core::AppendNumber(out, t_s);
-  *out += ',';
-  *out += kind;
-  for (int i = 0; i < 6; ++i) {
-    *out += ',';
-    core::AppendNumber(out, std::sqrt(P(i, i)));
-  }
-  for (double trace : {P.block<3, 3>(core::kRot, core::kRot).trace(),
-                       P.block<3, 3>(core::kPos, core::kPos).trace()}) {
-    *out += ',';
-    core::AppendNumber(out, trace);
-  }
-  *out += '\n';
-}
-
-}  // namespace
 
 int RunBoundCommand(const std::vector<std::string>& args) {
   simulation::WorldOptions world_options;
@@ -75,16 +53,7 @@ int RunBoundCommand(const std::vector<std::string>& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!bound.ok) throw core::InvalidInput("the bound could not be computed: " + bound.why);
-  std::string csv =
-      "t_s,kind,std_rot_x_rad,std_rot_y_rad,std_rot_z_rad,std_pos_x_m,std_pos_y_m,std_pos_z_m,"
-      "trace_rot_rad2,trace_pos_m2\n";
-  for (size_t i = 0; i < bound.smoothing.size(); ++i) {
-    AppendRow(core::ToSeconds(bound.frame_t_ns[i]), "smoothing", bound.smoothing[i], &csv);
-  }
-  for (size_t i = 0; i < bound.filtering.size(); ++i) {
-    AppendRow(core::ToSeconds(bound.filter_t_ns[i]), "filtering", bound.filtering[i], &csv);
-  }
-  core::WriteFileAtomic(out.staging() + "/bound.csv", csv);
+  core::WriteFileAtomic(out.staging() + "/bound.csv", FormatBoundCsv(bound));
   out.Commit();
   std::printf(
       "%zu frames, %d points, %d sightings, front %d, %.1f s\n"

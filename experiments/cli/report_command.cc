@@ -10,6 +10,9 @@
 ///   - the average NEES per frame with its chi-square 95% band for the N(t) trials that reached
 ///     the frame, [Q(0.025, N d) / N, Q(0.975, N d) / N], by evaluation::AverageNeesBand (exact
 ///     quantiles; no scipy needed on the Python side);
+///   - per frame the trace of the sample second moment M(t) = S(t) / N(t) of the position and
+///     of the rotation error, and the sweep's Cramer-Rao bounds (bound/SETTING.csv of
+///     `viomc sweep --bound`) of the settings that have one, for the efficiency (section 6.2);
 ///   - the ground-truth path and the body-frame inputs of the sweep's world, simulated again from
 ///     the manifest's world options with the same code and seed as the sweep.
 /// Everything goes into one file, report_data.json, with each trial's metrics and wall time. The
@@ -195,6 +198,139 @@ json FrameSeriesJson(const ExactSums& sums) {
   return out;
 }
 
+/// The back-ends whose trials are judged on their Smoothed() trajectory (docs/batch.md), so that
+/// their efficiency divides by the smoothing bound; every other one is causal (filtering bound).
+const std::vector<std::string>& SmoothingBackEnds() {
+  static const std::vector<std::string> names = {"batch"};
+  return names;
+}
+
+/// "smoothing" when `estimator` (a back-end, or a variant with its base in the manifest as
+/// NAME.base) smooths, else "filtering": the bound its efficiency is taken against.
+std::string BoundKindOf(const Manifest& manifest, const std::string& estimator) {
+  const auto base = manifest.configuration.find(estimator + ".base");
+  const std::string back_end = base == manifest.configuration.end() ? estimator : base->second;
+  const auto& smoothing = SmoothingBackEnds();
+  return std::find(smoothing.begin(), smoothing.end(), back_end) != smoothing.end() ? "smoothing"
+                                                                                    : "filtering";
+}
+
+/// The per-frame traces of one bound kind of a setting (bound/SETTING.csv).
+struct BoundTraces {
+  std::vector<int64_t> frame;
+  std::vector<double> trace_rot, trace_pos;
+};
+
+/// The bounds of a sweep folder: per bound.csv row, its sigma_p and both kinds; `note` says why
+/// there are none ("" when there are).
+struct SweepBounds {
+  std::vector<std::pair<double, std::map<std::string, BoundTraces>>> by_sigma;
+  std::string note;
+};
+
+/// Calls row(fields, "path:line") for every line of a CSV file after its header.
+template <typename Row>
+void ForEachCsvRow(const std::string& path, Row row) {
+  const std::string text = core::ReadFile(path);
+  size_t start = 0;
+  for (int line = 1; start < text.size(); ++line) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view fields(text.data() + start, end - start);
+    start = end + 1;
+    if (line > 1 && !fields.empty()) {
+      row(core::SplitFields(fields, ','), path + ":" + std::to_string(line));
+    }
+  }
+}
+
+/// bound/SETTING.csv (experiments/cramer_rao.h FormatBoundCsv) by kind; InvalidInput naming
+/// file:line on a malformed line.
+std::map<std::string, BoundTraces> ReadBoundFile(const std::string& path) {
+  std::map<std::string, BoundTraces> out;
+  ForEachCsvRow(path, [&](const std::vector<std::string_view>& fields, const std::string& where) {
+    if (fields.size() != 10 || (fields[1] != "smoothing" && fields[1] != "filtering")) {
+      throw core::InvalidInput(where + ": expected t_s,smoothing|filtering and 8 numbers");
+    }
+    const int64_t t_ns = std::llround(core::ParseFinite(fields[0], where, "t_s") * 1e9);
+    if (t_ns < 0 || t_ns % core::kFramePeriodNs != 0) {
+      throw core::InvalidInput(where + ": t_s is not a frame time");
+    }
+    BoundTraces& b = out[std::string(fields[1])];
+    b.frame.push_back(t_ns / core::kFramePeriodNs);
+    b.trace_rot.push_back(core::ParseFinite(fields[8], where, "trace_rot_rad2"));
+    b.trace_pos.push_back(core::ParseFinite(fields[9], where, "trace_pos_m2"));
+  });
+  if (!out.count("smoothing") || !out.count("filtering")) {
+    throw core::InvalidInput(path + ": lacks the smoothing or the filtering bound");
+  }
+  return out;
+}
+
+/// The bounds `viomc sweep --bound` wrote into `dir`, or a note saying why there are none.
+SweepBounds ReadSweepBounds(const std::string& dir) {
+  SweepBounds bounds;
+  const std::string again =
+      " (viomc sweep --resume --bound --out " + dir + " with the sweep's options writes them)";
+  const std::string summary = dir + "/bound.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(summary, ec)) {
+    bounds.note = "this sweep ran without --bound: no Cramer-Rao bound, no efficiency" + again;
+    return bounds;
+  }
+  std::vector<std::pair<double, std::string>> files;
+  ForEachCsvRow(summary,
+                [&](const std::vector<std::string_view>& fields, const std::string& where) {
+                  if (fields.size() < 2)
+                    throw core::InvalidInput(where + ": expected setting,sigma_px,...");
+                  files.emplace_back(core::ParseFinite(fields[1], where, "sigma_px"),
+                                     dir + "/bound/" + std::string(fields[0]) + ".csv");
+                });
+  for (const auto& [sigma, file] : files) {
+    if (!fs::is_regular_file(file, ec)) {
+      bounds.by_sigma.clear();
+      bounds.note = "bound.csv has no per-frame bounds (no " + file +
+                    ": written before viomc sweep --bound wrote them), so no efficiency" + again;
+      return bounds;
+    }
+    bounds.by_sigma.emplace_back(sigma, ReadBoundFile(file));
+  }
+  return bounds;
+}
+
+/// The bound of a setting: that of its sigma_p for a white-noise setting, else none.
+const std::map<std::string, BoundTraces>* BoundOf(const SweepBounds& bounds,
+                                                  const SweepSetting& setting) {
+  if (setting.drift_px > 0.0 || setting.attribution > 0.0) return nullptr;
+  for (const auto& [sigma, traces] : bounds.by_sigma) {
+    if (sigma == setting.sigma_px) return &traces;
+  }
+  return nullptr;
+}
+
+json BoundJson(const std::map<std::string, BoundTraces>& traces) {
+  json out = json::object();
+  for (const auto& [kind, b] : traces) {
+    out[kind] = {{"frame", b.frame}, {"trace_rot", b.trace_rot}, {"trace_pos", b.trace_pos}};
+  }
+  return out;
+}
+
+/// Per frame tr M(t) of the rotation and position blocks, M(t) = S(t) / N(t) the sample second
+/// moment of the error (not Sigma(t): the bound is on E[e e^T]); null where N(t) = 0.
+void AddSecondMoments(const ExactSums& sums, json* entry) {
+  const evaluation::ErrorMomentSums moments = sums.ToErrorMoments();
+  json rot = json::array(), pos = json::array();
+  for (size_t f = 0; f < moments.frames(); ++f) {
+    const int64_t n = moments.count[f];
+    const double inverse = n > 0 ? 1.0 / static_cast<double>(n) : NAN;
+    rot.push_back(inverse * moments.sum_eeT[f].block<3, 3>(core::kRot, core::kRot).trace());
+    pos.push_back(inverse * moments.sum_eeT[f].block<3, 3>(core::kPos, core::kPos).trace());
+  }
+  (*entry)["second_moment_trace_rot"] = std::move(rot);
+  (*entry)["second_moment_trace_pos"] = std::move(pos);
+}
+
 /// One trial: its number, divergence, wall time and one key per metric (trials.csv's names).
 json TrialJson(const TrialRow& r) {
   json j = {{"trial", r.trial},
@@ -291,8 +427,11 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
   data["metrics"] = MetricsJson();
   data["baseline"] = baseline;
   data["paired_metrics"] = PairedMetrics();
+  const SweepBounds bounds = ReadSweepBounds(dir);
+  data["bound_note"] = bounds.note;
   json settings = json::array();
   for (const SweepSetting& setting : manifest.settings) {
+    const auto* bound = BoundOf(bounds, setting);
     const SettingResults results = LoadSettingResults(dir, setting.index, manifest.estimators);
     json s = {{"index", setting.index},
               {"name", setting.name},
@@ -318,10 +457,15 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
         block_bands[std::to_string(dof)] = {band.lower, band.upper};
       }
       entry["nees_block_bands"] = std::move(block_bands);
+      if (bound) {
+        AddSecondMoments(results.sums[e], &entry);
+        entry["bound_kind"] = BoundKindOf(manifest, manifest.estimators[e]);
+      }
       entry["trials"] = std::move(trials);
       by_estimator[manifest.estimators[e]] = std::move(entry);
     }
     s["estimators"] = std::move(by_estimator);
+    s["bound"] = bound ? BoundJson(*bound) : json(nullptr);
     s["paired"] = PairedJson(results, manifest.estimators, baseline);
     settings.push_back(std::move(s));
   }

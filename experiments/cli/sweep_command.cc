@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -79,9 +80,12 @@ std::string Quote(const std::string& arg) {
   return q + "'";
 }
 
-/// bound.csv of a sweep: per white-noise setting (sigma_p > 0, no drift or misattribution; each
-/// sigma_p once), the RMS over frames of the smoothing and filtering bounds of the position and
-/// rotation, sqrt(mean_k trace P_k), experiments/cramer_rao.h.
+/// The bounds of a sweep (experiments/cramer_rao.h), per white-noise setting (sigma_p > 0, no
+/// drift or misattribution; each sigma_p once): bound/SETTING_NAME.csv, every frame's smoothing
+/// and the grid's filtering bound as `viomc bound` writes them (what `viomc report` divides the
+/// sample second moments by), then bound.csv, the RMS over frames of the smoothing and filtering
+/// bounds of the position and rotation, sqrt(mean_k trace P_k). bound.csv is written last, so a
+/// folder that has it has every bound/ file it names.
 void WriteSweepBounds(const std::string& out_dir, const SweepPreset& preset,
                       const SweepOptions& options) {
   const simulation::World world = simulation::MakeWorld(options.world);
@@ -99,6 +103,8 @@ void WriteSweepBounds(const std::string& out_dir, const SweepPreset& preset,
     trial.corruption.sigma_px = setting.sigma_px;
     const CramerRaoBound b = ComputeCramerRaoBound(world, trial, options.run.Prior(), {});
     if (!b.ok) continue;
+    std::filesystem::create_directories(out_dir + "/bound");
+    core::WriteFileAtomic(out_dir + "/bound/" + setting.name + ".csv", FormatBoundCsv(b));
     csv += setting.name + ",";
     core::AppendNumber(&csv, setting.sigma_px);
     for (int offset : {core::kPos, core::kRot}) {

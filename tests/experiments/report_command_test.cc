@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -262,6 +264,150 @@ TEST(ReportCommand, PairedDifferencesAgainstTheBaselineAreThoseOfTheTrials) {
   const std::string md = ReadText(report + "/report.md");
   EXPECT_NE(md.find("## Paired differences against ekf"), std::string::npos);
   EXPECT_NE(md.find("| variant ekf-few | ekf with max-features=8 |"), std::string::npos);
+}
+
+/// The rows of a CSV file, split at commas (header included).
+std::vector<std::vector<std::string>> CsvRows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(ReadText(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::istringstream fin(line);
+    for (std::string f; std::getline(fin, f, ',');) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+/// Per frame tr(S(t)) / N(t) of the 3x3 block at `offset` (0 rotation, 3 position) from a
+/// stats/SETTING.ESTIMATOR.csv file, whose S entries are integers in units of 2^-72.
+std::vector<double> SecondMomentTraces(const std::string& path, int offset) {
+  const auto rows = CsvRows(path);
+  std::vector<size_t> columns;
+  for (int i = offset; i < offset + 3; ++i) {
+    const std::string name = "S_" + std::to_string(i) + "_" + std::to_string(i);
+    columns.push_back(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  }
+  const size_t count = std::find(rows[0].begin(), rows[0].end(), "count") - rows[0].begin();
+  std::vector<double> out;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    long double trace = 0;
+    for (size_t c : columns) trace += std::stold(rows[r].at(c));
+    out.push_back(static_cast<double>(trace / std::ldexp(1.0L, 72)) / std::stod(rows[r].at(count)));
+  }
+  return out;
+}
+
+// What the efficiency is made of: `sweep --bound` writes each white-noise setting's bound per
+// frame (bound/SETTING.csv), and the report carries that bound and, per estimator, the per-frame
+// sample second moments tr(S / N) of the rotation and position errors, read here independently
+// from stats/; the batch is held to the smoothing bound, the EKF to the filtering one, and the
+// settings with drift or misattribution have none. The pose efficiency in the table is that of
+// the files. A malformed bound file is one line naming file:line and exit 2; a folder whose
+// bound.csv has no bound/ (written before) or that has no bound.csv still reports, saying why.
+TEST(ReportCommand, TheEfficiencyIsThatOfTheSweepsBoundAndStatsFiles) {
+  const std::string sweep = TempPath("bound-sweep"), report = TempPath("bound-report");
+  const RunResult ran = RunViomc(
+      "sweep --preset tiny --trials 2 --duration 2 --jobs 2 --progress quiet --estimators "
+      "ekf,batch --bound --out " +
+      sweep);
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  const std::string bound_file = sweep + "/bound/tiny-noise-p1.csv";
+  ASSERT_TRUE(fs::exists(bound_file));
+  const auto summary = CsvRows(sweep + "/bound.csv");
+  ASSERT_EQ(summary.size(), 2u) << "one white-noise setting in tiny";
+  EXPECT_EQ(summary[1][0], "tiny-noise-p1");
+
+  const RunResult r = RunViomc("report --in " + sweep + " --out " + report);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json data = nlohmann::json::parse(ReadText(report + "/report_data.json"));
+  EXPECT_EQ(data["bound_note"], "");
+  // The bound file's traces by kind, frame = t / 40 ms.
+  std::map<std::string, std::vector<std::pair<int64_t, std::array<double, 2>>>> file;
+  for (const auto& row : CsvRows(bound_file)) {
+    if (row[0] == "t_s") continue;
+    file[row[1]].push_back(
+        {std::llround(std::stod(row[0]) / 0.04), {std::stod(row[8]), std::stod(row[9])}});
+  }
+  ASSERT_EQ(file["smoothing"].size(), 51u);  // frames 0 .. 50 of 2 s
+  ASSERT_GE(file["filtering"].size(), 4u);   // every 0.5 s
+  int bounded = 0;
+  for (const auto& s : data["settings"]) {
+    const std::string name = s["name"];
+    if (name != "tiny-noise-p1") {
+      EXPECT_TRUE(s["bound"].is_null()) << name;
+      EXPECT_FALSE(s["estimators"]["ekf"].contains("second_moment_trace_pos")) << name;
+      continue;
+    }
+    ++bounded;
+    for (const auto& [kind, rows] : file) {
+      const auto& b = s["bound"][kind];
+      ASSERT_EQ(b["frame"].size(), rows.size()) << kind;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        EXPECT_EQ(b["frame"][i].get<int64_t>(), rows[i].first);
+        EXPECT_EQ(b["trace_rot"][i].get<double>(), rows[i].second[0]);
+        EXPECT_EQ(b["trace_pos"][i].get<double>(), rows[i].second[1]);
+      }
+    }
+    for (const char* est : {"ekf", "batch"}) {
+      const auto& e = s["estimators"][est];
+      EXPECT_EQ(e["bound_kind"], std::string(est) == "batch" ? "smoothing" : "filtering");
+      const std::string stats = sweep + "/stats/tiny-noise-p1." + est + ".csv";
+      for (const auto& [key, offset] : {std::pair<const char*, int>{"second_moment_trace_rot", 0},
+                                        {"second_moment_trace_pos", 3}}) {
+        const std::vector<double> expected = SecondMomentTraces(stats, offset);
+        ASSERT_EQ(e[key].size(), expected.size()) << est << " " << key;
+        for (size_t f = 0; f < expected.size(); ++f) {
+          EXPECT_NEAR(e[key][f].get<double>(), expected[f], 1e-12 * expected[f]) << est << f;
+        }
+      }
+    }
+    // The EKF's pose efficiency over the filtering frames, from the files alone.
+    const auto trace_rot = SecondMomentTraces(sweep + "/stats/tiny-noise-p1.ekf.csv", 0);
+    const auto trace_pos = SecondMomentTraces(sweep + "/stats/tiny-noise-p1.ekf.csv", 3);
+    double sample = 0.0, limit = 0.0;
+    for (const auto& [frame, traces] : file["filtering"]) {
+      sample += trace_rot.at(frame) + trace_pos.at(frame);
+      limit += traces[0] + traces[1];
+    }
+    char row[200];
+    std::snprintf(row, sizeof(row), "| tiny-noise-p1 | 1 | 1 | ekf | filtering | %zu |",
+                  file["filtering"].size());
+    const std::string md = ReadText(report + "/report.md");
+    const size_t at = md.find(row);
+    ASSERT_NE(at, std::string::npos) << md;
+    const std::string line = md.substr(at, md.find('\n', at) - at);
+    char efficiency[32];
+    std::snprintf(efficiency, sizeof(efficiency), "| %.3g |", sample / limit);
+    EXPECT_NE(line.find(efficiency), std::string::npos) << line << " lacks " << efficiency;
+    EXPECT_NE(md.find("**Finding.** Nearest the Cramer-Rao bound: "), std::string::npos);
+    EXPECT_NE(md.find("Drift (no white noise): no Cramer-Rao bound"), std::string::npos);
+  }
+  EXPECT_EQ(bounded, 1);
+
+  // A malformed line: one line naming the file and line, exit 2, no folder.
+  const std::string good = ReadText(bound_file);
+  { std::ofstream(bound_file) << good << "0.5,smoothing,1,2\n"; }
+  const std::string bad_report = TempPath("bound-bad-report");
+  const RunResult bad = RunViomc("report --in " + sweep + " --out " + bad_report);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(Lines(bad.err), 1u) << bad.err;
+  EXPECT_NE(bad.err.find(bound_file + ":" + std::to_string(Lines(good) + 1) + ": expected"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(bad_report));
+
+  // Older folders: bound.csv without bound/, then no bound.csv at all.
+  fs::remove_all(sweep + "/bound");
+  const std::string old_report = TempPath("bound-old-report");
+  ASSERT_EQ(RunViomc("report --dpi 72 --in " + sweep + " --out " + old_report).exit_code, 0);
+  EXPECT_NE(ReadText(old_report + "/report.md").find("bound.csv has no per-frame bounds"),
+            std::string::npos);
+  fs::remove(sweep + "/bound.csv");
+  const std::string none_report = TempPath("bound-none-report");
+  ASSERT_EQ(RunViomc("report --dpi 72 --in " + sweep + " --out " + none_report).exit_code, 0);
+  EXPECT_NE(ReadText(none_report + "/report.md").find("this sweep ran without --bound"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -36,6 +36,17 @@ REQUIRED_METRICS = {
 # A cell's per-frame series of the sample-covariance norm ||Sigma(t)||_F: it is not a trial
 # metric, but the figures treat it as one (box plots of its values over the frames).
 COV_NORM = "cov_norm"
+# The full-batch smoother: the ATE the data allow, shown as "attainable" next to each
+# estimator's (docs/batch.md).
+ATTAINABLE = "batch"
+# What the Cramer-Rao bound leaves out, per experiment without one (docs/batch.md).
+NOT_BOUNDED = {
+    "drift": "no Cramer-Rao bound: the bound's model has white pixel noise only, and a track's "
+             "drifting bias is not in it (no efficiency for these settings)",
+    "attribution": "no Cramer-Rao bound: the bound's model assumes every pixel belongs to its "
+                   "track, so misattributed measurements are not in it (no efficiency for these "
+                   "settings)",
+}
 
 
 class ReportDataError(ValueError):
@@ -114,6 +125,47 @@ class Cell:
         self.values[COV_NORM] = finite(raw["cov_norm"])
         self.raw = raw
 
+    def efficiency(self):
+        """Efficiency against the setting's Cramer-Rao bound (docs/design.md section 6.2), or None
+        when the setting has no bound or no trial reached a frame of it.
+
+        Over the frames k of the bound this estimator is held to (bound_kind: "filtering", the
+        bound's time grid, for causal estimators; "smoothing", every frame, for the batch) that at
+        least one trial reached, per block b (rotation, position; pose = both):
+            efficiency_b = sum_k tr M_b(k) / sum_k tr B_b(k)
+        with M(k) = S(k) / N(k) the sample second moment of the error over the N(k) trials at k
+        and B(k) the bound: the trace of the mean sample second moment over that of the mean
+        bound, 1 for an estimator that attains the bound. Returns a dict with kind, frames, the
+        three efficiencies and the RMS error and bound per block (sqrt of the mean traces)."""
+        bound = self.setting.get("bound")
+        if not bound:
+            return None
+        kind = self.raw["bound_kind"]
+        b = bound[kind]
+        m = {"rotation": self.raw["second_moment_trace_rot"],
+             "position": self.raw["second_moment_trace_pos"]}
+        sample = {"rotation": 0.0, "position": 0.0}
+        limit = {"rotation": 0.0, "position": 0.0}
+        frames = 0
+        for f, rot, pos in zip(b["frame"], b["trace_rot"], b["trace_pos"]):
+            values = [m[block][f] if f < len(m[block]) else None for block in sample]
+            if any(v is None or not math.isfinite(v) for v in values):
+                continue
+            frames += 1
+            for block, v, lim in zip(sample, values, (rot, pos)):
+                sample[block] += v
+                limit[block] += lim
+        if frames == 0:
+            return None
+        out = {"kind": kind, "frames": frames,
+               "pose": (sample["rotation"] + sample["position"]) /
+                       (limit["rotation"] + limit["position"])}
+        for block in sample:
+            out[block] = sample[block] / limit[block]
+            out["rms_" + block] = math.sqrt(sample[block] / frames)
+            out["rms_%s_bound" % block] = math.sqrt(limit[block] / frames)
+        return out
+
     def mean(self, metric):
         """Mean of a metric (NaN without values)."""
         v = self.values[metric]
@@ -190,6 +242,8 @@ class Sweep:
         for settings in self.by_experiment.values():
             settings.sort(key=lambda s: (s["assumed_sigma_px"] if s["experiment"] == "drift"
                                          else 0, s["sigma_px"], s["drift_px"], s["attribution"]))
+        self.bound_note = data.get("bound_note", "")
+        self._check_bounds(data)
         self.baseline, self.paired_metrics = self._paired(data)
         self.missing = self._missing(known)
 
@@ -220,6 +274,33 @@ class Sweep:
                         % (s["name"], ", ".join(absent), est))
         return baseline, paired
 
+    def _check_bounds(self, data):
+        """A setting with a bound must carry both kinds and, per estimator, the bound kind and the
+        per-frame second moments that the efficiency divides by it."""
+        for s in data["settings"]:
+            bound = s.get("bound")
+            if not bound:
+                continue
+            for kind in ("smoothing", "filtering"):
+                if kind not in bound:
+                    raise ReportDataError("report_data.json: setting %s has a bound without its "
+                                          "%s part" % (s["name"], kind))
+            for est in self.estimators:
+                raw = s["estimators"][est]
+                absent = [k for k in ("bound_kind", "second_moment_trace_rot",
+                                      "second_moment_trace_pos") if k not in raw]
+                if absent:
+                    raise ReportDataError("report_data.json: setting %s has a bound but %s lacks "
+                                          "%s" % (s["name"], est, ", ".join(absent)))
+                if raw["bound_kind"] not in bound:
+                    raise ReportDataError("report_data.json: setting %s: %s has bound kind '%s'"
+                                          % (s["name"], est, raw["bound_kind"]))
+
+    def bounded_settings(self):
+        """The settings with a bound and trials, in plot order (noise, then noise-inflated)."""
+        return [s for e in EXPERIMENTS for s in self.by_experiment[e]
+                if s.get("bound") and s["trials_done"] > 0]
+
     def _missing(self, known):
         """Sentences saying what this sweep lacks."""
         notes = []
@@ -244,6 +325,8 @@ class Sweep:
         for e in EXPERIMENTS:
             if not self.by_experiment[e]:
                 notes.append("Experiment %s: not tested in this sweep." % e)
+        if self.bound_note:
+            notes.append("Efficiency: %s." % self.bound_note)
         return notes
 
     def cells(self, experiment, estimator):

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .data import ATE, COV_NORM, EXPERIMENTS, RPE, SCALE, TITLES, fit_exponential  # noqa: E402
-from .data import setting_label  # noqa: E402
+from .data import ATTAINABLE, setting_label  # noqa: E402
 
 # A box-plotted quantity: figure names end in "-" + figure; values is the Cell.values key.
 Plotted = collections.namedtuple("Plotted", "figure values title label")
@@ -258,6 +258,44 @@ def nees_block_figures(sweep, out_dir, dpi, figures):
         save(fig, out_dir, "%s-nees-blocks" % experiment, dpi, figures)
 
 
+def efficiency_figure(sweep, out_dir, dpi, figures):
+    """Efficiency against the Cramer-Rao bound over sigma_p, per estimator and block (position,
+    rotation, pose): noise solid, noise-inflated dashed, the attained bound dotted at 1."""
+    settings = sweep.bounded_settings()
+    if not settings:
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    drawn = False
+    for ax, block in zip(axes, ("position", "rotation", "pose")):
+        for est in sweep.estimators:
+            for experiment, style in (("noise", "o-"), ("noise-inflated", "s--")):
+                points = [(s["sigma_px"], s["cells"][est].efficiency()) for s in settings
+                          if s["experiment"] == experiment]
+                points = [(x, e[block]) for x, e in points if e is not None]
+                if not points:
+                    continue
+                drawn = True
+                x, y = zip(*points)
+                ax.plot(x, y, style, color=sweep.colour[est], markersize=4, linewidth=1.0,
+                        label="%s (%s)" % (est, experiment))
+        ax.axhline(1.0, color="black", linewidth=0.8, linestyle=":")
+        values = [v for line in ax.get_lines() for v in line.get_ydata() if v > 0]
+        if values and max(values) / min(values) > 10:
+            ax.set_yscale("log")
+        ax.set_xlabel("sigma_p [px]")
+        ax.set_ylabel("%s efficiency (sample / bound)" % block)
+        ax.grid(which="both", alpha=0.3)
+    if not drawn:
+        plt.close(fig)
+        return
+    axes[0].legend(fontsize=7, loc="upper left")
+    fig.suptitle("Efficiency against the Cramer-Rao bound: trace of the mean sample second moment "
+                 "over that of the bound (filtering bound for causal estimators, smoothing for "
+                 "%s)" % ATTAINABLE, fontsize=10)
+    fig.tight_layout()
+    save(fig, out_dir, "efficiency", dpi, figures)
+
+
 def trajectory_figure(sweep, out_dir, dpi, figures):
     """The paper's first figure: the 3D path and the body-frame inputs."""
     traj = sweep.data["trajectory"]
@@ -300,4 +338,5 @@ def write_figures(sweep, out_dir, dpi):
     attribution_figure(sweep, out_dir, dpi, figures)
     consistency_figures(sweep, out_dir, dpi, figures)
     nees_block_figures(sweep, out_dir, dpi, figures)
+    efficiency_figure(sweep, out_dir, dpi, figures)
     return figures

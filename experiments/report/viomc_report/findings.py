@@ -176,3 +176,60 @@ def findings(sweep):
 def verdict(held):
     """The words for a finding's outcome."""
     return {True: "held", False: "not held", None: NOT_TESTED}[held]
+
+
+def nearest_bound(sweep, estimators):
+    """(estimator, wins, settings) of the estimators nearest their Cramer-Rao bound: at each
+    setting with a bound, the one whose pose efficiency is nearest 1 (smallest |log|) wins; the
+    most wins, ties broken by the smaller median |log efficiency|. None without any."""
+    wins = {e: 0 for e in estimators}
+    logs = {e: [] for e in estimators}
+    settings = 0
+    for s in sweep.bounded_settings():
+        values = {}
+        for est in estimators:
+            eff = s["cells"][est].efficiency()
+            if eff is not None and eff["pose"] > 0 and math.isfinite(eff["pose"]):
+                values[est] = abs(math.log(eff["pose"]))
+                logs[est].append(values[est])
+        if values:
+            settings += 1
+            wins[min(values, key=values.get)] += 1
+    if settings == 0:
+        return None
+    best = min(estimators, key=lambda e: (-wins[e], sorted(logs[e])[len(logs[e]) // 2]
+                                          if logs[e] else math.inf))
+    return best, wins[best], settings
+
+
+def find_efficiency(sweep):
+    """The finding on efficiency: which estimator is nearest its bound, with every estimator's
+    pose efficiency per setting (and position / rotation of the nearest); None without a bound.
+    With the batch in the sweep, the nearest of the causal estimators too."""
+    nearest = nearest_bound(sweep, sweep.estimators)
+    if nearest is None:
+        return None
+    best, wins, settings = nearest
+
+    def numbers(est, key):
+        return ", ".join("%s %s" % (s["name"], fmt(s["cells"][est].efficiency()[key], 3))
+                         for s in sweep.bounded_settings()
+                         if s["cells"][est].efficiency() is not None)
+
+    text = ("Nearest the Cramer-Rao bound: %s, the pose efficiency nearest 1 at %d of %d settings "
+            "with a bound (%s; position %s; rotation %s)."
+            % (best, wins, settings, numbers(best, "pose"), numbers(best, "position"),
+               numbers(best, "rotation")))
+    others = [e for e in sweep.estimators if e != best]
+    if others:
+        text += " Pose efficiency of the others: %s." % "; ".join(
+            "%s: %s" % (e, numbers(e, "pose")) for e in others)
+    causal = [e for e in sweep.estimators
+              if any(s["cells"][e].efficiency() is not None and
+                     s["cells"][e].efficiency()["kind"] == "filtering"
+                     for s in sweep.bounded_settings())]
+    if best not in causal and causal:
+        c_best, c_wins, c_settings = nearest_bound(sweep, causal)
+        text += (" Of the causal estimators (against the filtering bound) %s is nearest, at %d "
+                 "of %d settings." % (c_best, c_wins, c_settings))
+    return text

@@ -7,9 +7,10 @@ import os
 
 import numpy as np
 
-from .data import ATE, COV_NORM, EXPERIMENTS, FRAMES, RPE, SCALE, TITLES, wilson
+from .data import ATE, ATTAINABLE, COV_NORM, EXPERIMENTS, FRAMES, NOT_BOUNDED, RPE, SCALE
+from .data import TITLES, wilson
 from .figures import PLOTTED
-from .findings import NOT_TESTED, findings, fmt, verdict
+from .findings import NOT_TESTED, find_efficiency, findings, fmt, verdict
 
 
 def experiment_table(sweep, experiment):
@@ -18,15 +19,19 @@ def experiment_table(sweep, experiment):
     header = ["setting", "assumed px", "estimator", "trials", "diverged", "ATE median [m]",
               "ATE mean [m]", "RPE median [m]", "RPE mean [m]", "cov norm median",
               "cov norm mean", "rho median", "rho mean", "NEES in band", "P(ATE > 2 mean)"]
+    attainable = ATTAINABLE in sweep.estimators
+    if attainable:
+        header.insert(7, "attainable ATE mean (%s) [m]" % ATTAINABLE)
     rows = []
     for s in sweep.by_experiment[experiment]:
         for est in sweep.estimators:
             c = s["cells"][est]
             k, n = c.tail()
             lo, hi = wilson(k, n)
+            best = [fmt(s["cells"][ATTAINABLE].mean(ATE))] if attainable else []
             rows.append([s["name"], "%g" % s["assumed_sigma_px"], est,
                          "%d/%d" % (len(c.trials), sweep.info["trials"]), str(c.diverged),
-                         fmt(c.median(ATE)), fmt(c.mean(ATE)), fmt(c.median(RPE)),
+                         fmt(c.median(ATE)), fmt(c.mean(ATE))] + best + [fmt(c.median(RPE)),
                          fmt(c.mean(RPE)), fmt(c.median(COV_NORM)), fmt(c.mean(COV_NORM)),
                          fmt(c.median(SCALE)), fmt(c.mean(SCALE)), fmt(c.nees_in_band(), 2),
                          "%d/%d [%s, %s]" % (k, n, fmt(lo, 2), fmt(hi, 2)) if n else "n/a"])
@@ -86,6 +91,40 @@ def paired_table(sweep):
             "shows differences that overlapping boxes hide. \"higher\"/\"lower\": the whole "
             "interval is above/below zero. For ATE lower is better; for the average pose NEES "
             "nearer 6 is." % (sweep.baseline, sweep.baseline))
+    return header, rows, note
+
+
+def efficiency_table(sweep):
+    """Header, rows and note of the efficiency against the Cramer-Rao bound, per setting with a
+    bound and estimator (data.Cell.efficiency)."""
+    header = ["setting", "sigma_p px", "assumed px", "estimator", "bound", "frames",
+              "position RMS error [m]", "position RMS bound [m]", "position efficiency",
+              "rotation RMS error [rad]", "rotation RMS bound [rad]", "rotation efficiency",
+              "pose efficiency", "ATE mean [m]"]
+    attainable = ATTAINABLE in sweep.estimators
+    if attainable:
+        header.append("attainable ATE mean (%s) [m]" % ATTAINABLE)
+    rows = []
+    for s in sweep.bounded_settings():
+        for est in sweep.estimators:
+            c = s["cells"][est]
+            eff = c.efficiency()
+            if eff is None:
+                continue
+            rows.append([s["name"], "%g" % s["sigma_px"], "%g" % s["assumed_sigma_px"], est,
+                         eff["kind"], str(eff["frames"]), fmt(eff["rms_position"], 3),
+                         fmt(eff["rms_position_bound"], 3), fmt(eff["position"], 3),
+                         fmt(eff["rms_rotation"], 3), fmt(eff["rms_rotation_bound"], 3),
+                         fmt(eff["rotation"], 3), fmt(eff["pose"], 3), fmt(c.mean(ATE))] +
+                        ([fmt(s["cells"][ATTAINABLE].mean(ATE))] if attainable else []))
+    note = ("Efficiency = trace of the mean sample second moment of the pose error over the trace "
+            "of the mean Cramer-Rao bound, over the bound's frames: the filtering bound (data up "
+            "to the frame, on its time grid) for causal estimators, the smoothing bound (all the "
+            "data, every frame) for %s; 1 attains the bound. Error without alignment (rotation "
+            "Log(R^T R_est), position T_est - T), M(k) = S(k) / N(k) over the trials that reached "
+            "frame k; pose = rotation and position traces together (rad^2 + m^2). The bound is "
+            "that of the true sigma_p, so an inflated assumed sigma shows as lost efficiency. "
+            "RMS = sqrt of the mean trace over those frames." % ATTAINABLE)
     return header, rows, note
 
 
@@ -217,6 +256,27 @@ def write_pages(sweep, figures, out_dir):
         h.append("<h2 id='paired'>%s</h2><p>%s</p>" % (html.escape(title), html.escape(note)))
         h.append("<div class='wide'>%s</div>" % html_table(header, rows))
         md += ["## %s\n" % title, note + "\n", md_table(header, rows)]
+
+    h.append("<h2 id='efficiency'>Efficiency against the Cramer-Rao bound</h2>")
+    md.append("## Efficiency against the Cramer-Rao bound\n")
+    header, rows, note = efficiency_table(sweep)
+    if rows:
+        finding = find_efficiency(sweep)
+        h.append("<p><b>Finding.</b> %s</p><p>%s</p>" % (html.escape(finding), html.escape(note)))
+        h.append("<div class='wide'>%s</div>" % html_table(header, rows))
+        md += ["**Finding.** %s\n" % finding, note + "\n", md_table(header, rows)]
+        if "efficiency" in figures:
+            h.append(figure_html("efficiency", "Efficiency against the Cramer-Rao bound over "
+                                 "sigma_p, per estimator (noise: solid; noise-inflated: dashed); "
+                                 "1 attains the bound."))
+    else:
+        why = sweep.bound_note or "no setting of this sweep has a bound (white-noise settings only)"
+        h.append("<p class='untested'>%s.</p>" % html.escape(why))
+        md.append("%s.\n" % why)
+    for experiment, line in NOT_BOUNDED.items():
+        if sweep.by_experiment[experiment]:
+            h.append("<p>%s: %s.</p>" % (html.escape(TITLES[experiment]), html.escape(line)))
+            md.append("%s: %s.\n" % (TITLES[experiment], line))
 
     h.append("<h2 id='trajectory'>The trajectory</h2>")
     if "trajectory" in figures:

@@ -5,6 +5,7 @@ Usage: report_test.py PATH/TO/report.py
 """
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -278,6 +279,94 @@ class PairedTest(unittest.TestCase):
                           ["variant ekf-same", "ekf with the same options"]])
 
 
+def with_bounds(d, factors, bounded=("noise-0.5", "noise-1")):
+    """d with a Cramer-Rao bound on the settings named in `bounded`, built so that each
+    estimator's efficiency is known: on the filtering grid (frames 0, 2, 4) the sample second
+    moments are factors[est] times the bound (rotation, position and so pose alike); on the other
+    frames, which the filtering bound does not hold, they are 1000 times, and frame 2 of swf has
+    no trial (None), so it drops out of swf's sums."""
+    grid = [0, 2, 4]
+    for s in d["settings"]:
+        if s["name"] not in bounded:
+            continue
+        scale = s["sigma_px"] ** 2
+        rot = [scale * 1e-6 * (1 + f) for f in range(FRAMES)]
+        pos = [scale * 1e-4 * (2 + f * f) for f in range(FRAMES)]
+        s["bound"] = {
+            "smoothing": {"frame": list(range(FRAMES)), "trace_rot": [0.5 * v for v in rot],
+                          "trace_pos": [0.5 * v for v in pos]},
+            "filtering": {"frame": grid, "trace_rot": [rot[f] for f in grid],
+                          "trace_pos": [pos[f] for f in grid]}}
+        for est, cell in s["estimators"].items():
+            k = factors[est]
+            cell["bound_kind"] = "filtering"
+            cell["second_moment_trace_rot"] = [(k if f in grid else 1000) * rot[f]
+                                               for f in range(FRAMES)]
+            cell["second_moment_trace_pos"] = [(k if f in grid else 1000) * pos[f]
+                                               for f in range(FRAMES)]
+        s["estimators"]["swf"]["second_moment_trace_pos"][2] = None
+    return d
+
+
+class EfficiencyTest(unittest.TestCase):
+    """The efficiency against the Cramer-Rao bound on a case whose value is known."""
+
+    def test_the_efficiency_is_the_factor_built_in_over_the_bounds_frames(self):
+        sweep = data.Sweep(with_bounds(report_data(), {"ekf": 2.0, "swf": 1.25}))
+        for s in sweep.bounded_settings():
+            ekf, swf = s["cells"]["ekf"].efficiency(), s["cells"]["swf"].efficiency()
+            self.assertEqual((ekf["kind"], ekf["frames"], swf["frames"]), ("filtering", 3, 2))
+            for block in ("rotation", "position", "pose"):
+                self.assertAlmostEqual(ekf[block], 2.0, places=12)
+                self.assertAlmostEqual(swf[block], 1.25, places=12)
+            bound = s["bound"]["filtering"]["trace_pos"]
+            self.assertAlmostEqual(ekf["rms_position_bound"], math.sqrt(sum(bound) / 3), 15)
+            self.assertAlmostEqual(ekf["rms_position"], math.sqrt(2 * sum(bound) / 3), 15)
+        self.assertEqual([s["name"] for s in sweep.bounded_settings()], ["noise-0.5", "noise-1"])
+        for s in sweep.data["settings"]:
+            if s["name"] not in ("noise-0.5", "noise-1"):
+                self.assertIsNone(s["cells"]["ekf"].efficiency())
+
+    def test_the_smoothing_bound_takes_every_frame(self):
+        d = with_bounds(report_data(), {"ekf": 2.0, "swf": 1.25})
+        cell = d["settings"][1]["estimators"]["ekf"]
+        cell["bound_kind"] = "smoothing"
+        bound = d["settings"][1]["bound"]["smoothing"]
+        cell["second_moment_trace_rot"] = [3.0 * v for v in bound["trace_rot"]]
+        cell["second_moment_trace_pos"] = [3.0 * v for v in bound["trace_pos"]]
+        eff = data.Sweep(d).data["settings"][1]["cells"]["ekf"].efficiency()
+        self.assertEqual((eff["kind"], eff["frames"]), ("smoothing", FRAMES))
+        self.assertAlmostEqual(eff["pose"], 3.0, places=12)
+
+    def test_the_finding_names_the_estimator_nearest_the_bound_with_its_numbers(self):
+        sweep = data.Sweep(with_bounds(report_data(), {"ekf": 2.0, "swf": 1.25}))
+        text = findings.find_efficiency(sweep)
+        self.assertTrue(text.startswith("Nearest the Cramer-Rao bound: swf, the pose efficiency "
+                                        "nearest 1 at 2 of 2 settings"), text)
+        self.assertIn("noise-0.5 1.25, noise-1 1.25", text)
+        self.assertIn("ekf: noise-0.5 2, noise-1 2", text)
+        # Below the bound counts by its distance from 1: 0.9 is nearer than 1.25.
+        sweep = data.Sweep(with_bounds(report_data(), {"ekf": 0.9, "swf": 1.25}))
+        self.assertTrue(findings.find_efficiency(sweep).startswith(
+            "Nearest the Cramer-Rao bound: ekf"))
+
+    def test_without_a_bound_the_report_says_why_and_what_the_bound_leaves_out(self):
+        d = report_data()
+        d["bound_note"] = "this sweep ran without --bound"
+        sweep = data.Sweep(d)
+        self.assertIsNone(findings.find_efficiency(sweep))
+        self.assertIn("Efficiency: this sweep ran without --bound.", sweep.missing)
+        header, rows, _ = page.efficiency_table(sweep)
+        self.assertEqual(rows, [])
+
+    def test_a_bound_without_the_second_moments_is_a_clear_error(self):
+        d = with_bounds(report_data(), {"ekf": 2.0, "swf": 1.25})
+        del d["settings"][1]["estimators"]["swf"]["second_moment_trace_rot"]
+        with self.assertRaisesRegex(data.ReportDataError, "setting noise-0.5 has a bound but swf "
+                                    "lacks second_moment_trace_rot"):
+            data.Sweep(d)
+
+
 class ScriptTest(unittest.TestCase):
     """report.py end to end on a small report_data.json."""
 
@@ -311,6 +400,20 @@ class ScriptTest(unittest.TestCase):
             self.assertIn("## Paired differences against ekf", md)
             self.assertIn("<h2 id='paired'>Paired differences against ekf</h2>", index)
 
+    def test_a_bound_gives_the_efficiency_table_figure_and_finding(self):
+        d = with_bounds(report_data(), {"ekf": 2.0, "swf": 1.25})
+        with tempfile.TemporaryDirectory() as out:
+            run = self.run_script(d, out)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            self.assertTrue(os.path.exists(os.path.join(out, "figures", "efficiency.png")))
+            with open(os.path.join(out, "report.md")) as f:
+                md = f.read()
+            self.assertIn("**Finding.** Nearest the Cramer-Rao bound: swf", md)
+            self.assertIn("| noise-1 | 1 | 1 | ekf | filtering | 3 |", md)
+            self.assertIn("Drift (no white noise): no Cramer-Rao bound", md)
+            with open(os.path.join(out, "index.html")) as f:
+                self.assertIn('src="figures/efficiency.png"', f.read())
+
     def test_a_missing_required_metric_stops_the_script_with_the_message(self):
         with tempfile.TemporaryDirectory() as out:
             run = self.run_script(without_metric(report_data(), "scale_factor"), out)
@@ -324,5 +427,5 @@ class ScriptTest(unittest.TestCase):
 if __name__ == "__main__":
     script = os.path.abspath(sys.argv.pop(1))
     sys.path.insert(0, os.path.dirname(script))
-    from viomc_report import data, figures, page  # noqa: E402
+    from viomc_report import data, figures, findings, page  # noqa: E402
     unittest.main()
