@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .data import ATE, COV_NORM, EXPERIMENTS, RPE, SCALE, TITLES, fit_exponential  # noqa: E402
@@ -282,6 +283,9 @@ def efficiency_figure(sweep, out_dir, dpi, figures):
         values = [v for line in ax.get_lines() for v in line.get_ydata() if v > 0]
         if values and max(values) / min(values) > 10:
             ax.set_yscale("log")
+            # Ratios near 1: label the minor ticks too (a log axis labels only decades).
+            ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.yaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
         ax.set_xlabel("sigma_p [px]")
         ax.set_ylabel("%s efficiency (sample / bound)" % block)
         ax.grid(which="both", alpha=0.3)
