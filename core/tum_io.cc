@@ -68,4 +68,113 @@ std::vector<StampedPose> ParseTum(const std::string& text, const std::string& na
 
 std::vector<StampedPose> ReadTum(const std::string& path) { return ParseTum(ReadFile(path), path); }
 
+namespace {
+
+/// Calls visit(line, line_number) for every line of text after a leading BOM.
+template <class Visit>
+void ForEachLine(const std::string& text, Visit visit) {
+  std::string_view all(text);
+  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);
+  size_t start = 0;
+  int line_number = 0;
+  while (start < all.size()) {
+    size_t end = all.find('\n', start);
+    if (end == std::string_view::npos) end = all.size();
+    std::string_view line = all.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    start = end + 1;
+    if (!visit(line, ++line_number)) return;
+  }
+}
+
+bool IsBlankOrComment(std::string_view line) {
+  const size_t first = line.find_first_not_of(" \t\r");
+  return first == std::string_view::npos || line[first] == '#';
+}
+
+/// True when the line looks like viomc's own groundtruth.csv header (quaternion x y z w).
+bool IsViomcGroundTruthHeader(std::string_view line) {
+  return line.find("q_x") != std::string_view::npos && line.find("q_w") != std::string_view::npos &&
+         line.find("q_x") < line.find("q_w");
+}
+
+}  // namespace
+
+std::vector<StampedPose> ParseEurocGroundTruth(const std::string& text, const std::string& name) {
+  std::vector<StampedPose> poses;
+  bool seen_content = false;
+  ForEachLine(text, [&](std::string_view line, int line_number) {
+    const std::string where = name + ":" + std::to_string(line_number);
+    if (IsViomcGroundTruthHeader(line)) {
+      throw InvalidInput(where + ": this is viomc's groundtruth.csv (quaternion x y z w), not "
+                                 "EuRoC's (w x y z); give groundtruth.tum instead");
+    }
+    if (IsBlankOrComment(line)) return true;
+    const std::vector<std::string_view> fields = SplitFields(line, ',');
+    const bool first = !seen_content;
+    seen_content = true;
+    if (first) {  // a header line without '#': its first field is not a number
+      const std::string_view f = fields.front();
+      const size_t digit = f.find_first_of("0123456789");
+      const size_t alpha = f.find_first_not_of(" \t0123456789+-.eE");
+      if (alpha != std::string_view::npos && (digit == std::string_view::npos || alpha < digit)) {
+        return true;
+      }
+    }
+    if (fields.size() < 8) {
+      throw InvalidInput(where + ": expected at least 8 comma-separated columns 'timestamp_ns, px, "
+                                 "py, pz, qw, qx, qy, qz', got " +
+                         std::to_string(fields.size()));
+    }
+    const long long ns = ParseInteger(fields[0], where, "timestamp_ns");
+    static const char* const kColumns[7] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
+    double v[7];
+    for (int i = 0; i < 7; ++i) v[i] = ParseFinite(fields[i + 1], where, kColumns[i]);
+    Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+    const double norm = q.norm();
+    if (!(norm > 1e-12)) throw InvalidInput(where + ": the quaternion has zero norm");
+    q.coeffs() /= norm;
+    StampedPose p;
+    p.t_s = static_cast<double>(ns) / 1e9;
+    if (!poses.empty() && p.t_s < poses.back().t_s) {
+      throw InvalidInput(where + ": time stamp goes backwards (previous line has a later one)");
+    }
+    p.g.T = Vec3(v[0], v[1], v[2]);
+    p.g.R = q.toRotationMatrix();
+    poses.push_back(p);
+    return true;
+  });
+  return poses;
+}
+
+bool ParsePoseFileFormat(std::string_view name, PoseFileFormat* format) {
+  if (name == "auto") {
+    *format = PoseFileFormat::kAuto;
+  } else if (name == "tum") {
+    *format = PoseFileFormat::kTum;
+  } else if (name == "euroc") {
+    *format = PoseFileFormat::kEuroc;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+PoseFileFormat DetectPoseFileFormat(const std::string& text) {
+  PoseFileFormat format = PoseFileFormat::kTum;
+  ForEachLine(text, [&](std::string_view line, int) {
+    if (IsBlankOrComment(line)) return true;
+    if (line.find(',') != std::string_view::npos) format = PoseFileFormat::kEuroc;
+    return false;
+  });
+  return format;
+}
+
+std::vector<StampedPose> ReadPoses(const std::string& path, PoseFileFormat format) {
+  const std::string text = ReadFile(path);
+  if (format == PoseFileFormat::kAuto) format = DetectPoseFileFormat(text);
+  return format == PoseFileFormat::kEuroc ? ParseEurocGroundTruth(text, path)
+                                          : ParseTum(text, path);
+}
+
 }  // namespace viomc::core

@@ -128,12 +128,60 @@ bool RpeOptions::IsValid(std::string* why) const {
   return true;
 }
 
+const char* PairSelectionName(PairSelection selection) {
+  return selection == PairSelection::kSpaced ? "spaced" : "all";
+}
+
+bool ParsePairSelection(std::string_view name, PairSelection* selection) {
+  if (name == "all") {
+    *selection = PairSelection::kAll;
+  } else if (name == "spaced") {
+    *selection = PairSelection::kSpaced;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+/// The consecutive pairs of the anchor ids of "spaced" mode (file comment).
+std::vector<std::pair<size_t, size_t>> SpacedPairs(const std::vector<double>& t_s,
+                                                   const std::vector<core::Pose>& poses,
+                                                   const RpeOptions& options, double tolerance) {
+  const size_t n = poses.size();
+  std::vector<size_t> anchors;
+  if (options.unit == DeltaUnit::kFrames) {
+    const size_t d = static_cast<size_t>(options.delta);
+    for (size_t i = 0; i < n; i += d) anchors.push_back(i);
+  } else if (options.unit == DeltaUnit::kMeters) {
+    double path = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      if (i > 0) path += (poses[i].T - poses[i - 1].T).norm();
+      if (path >= options.delta) {
+        anchors.push_back(i);
+        path = 0.0;
+      }
+    }
+  } else if (n > 0) {
+    anchors.push_back(0);
+    for (size_t i = 1; i < n; ++i) {
+      if (t_s[i] - t_s[anchors.back()] >= options.delta - tolerance) anchors.push_back(i);
+    }
+  }
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t k = 1; k < anchors.size(); ++k) pairs.emplace_back(anchors[k - 1], anchors[k]);
+  return pairs;
+}
+
+}  // namespace
+
 std::vector<std::pair<size_t, size_t>> RpePairs(const std::vector<double>& t_s,
                                                 const std::vector<core::Pose>& poses,
                                                 const RpeOptions& options) {
   std::vector<std::pair<size_t, size_t>> pairs;
   const size_t n = poses.size();
-  if (options.unit == DeltaUnit::kFrames) {
+  if (options.unit == DeltaUnit::kFrames && options.pairs == PairSelection::kAll) {
     const size_t d = static_cast<size_t>(options.delta);
     for (size_t i = 0; i + d < n; ++i) pairs.emplace_back(i, i + d);
     return pairs;
@@ -147,6 +195,7 @@ std::vector<std::pair<size_t, size_t>> RpePairs(const std::vector<double>& t_s,
     std::sort(spacing.begin(), spacing.end());
     if (!spacing.empty()) tolerance = std::min(tolerance, 0.5 * PercentileOfSorted(spacing, 50.0));
   }
+  if (options.pairs == PairSelection::kSpaced) return SpacedPairs(t_s, poses, options, tolerance);
   // Path length along the poses: cumulative[j] - cumulative[i].
   std::vector<double> cumulative(n, 0.0);
   for (size_t k = 1; k < n; ++k) {

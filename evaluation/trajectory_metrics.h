@@ -23,6 +23,15 @@
 /// The path length is measured on the estimate (after alignment) unless pairs_from_reference,
 /// as evo does (its --pairs_from_reference flag).
 ///
+/// RPE pairs ("spaced" mode, evo's default without --all_pairs): anchor ids a_0 < a_1 < ..., and
+/// the pairs (a_0, a_1), (a_1, a_2), ...
+///   frames   a_k = k d for k d < n                                           (evo -u f)
+///   metres   walk i = 0 .. n-1 accumulating s += |T_i - T_i-1| (0 at i = 0); each time s >= d,
+///            i is an anchor and s = 0. Index 0 is not an anchor (as in evo)  (evo -u m)
+///   seconds  a_0 = 0; then i is the next anchor when t_i - t_prev >= d - c, c = min(tol * d,
+///            dt_med / 2) (not in evo; on a uniform rate it equals frames with d / dt frames)
+/// The tolerance plays no part for frames and metres, as in evo.
+///
 /// Scale factor (paper eq. scale_def):
 ///   rho = mean over frames t with |T(t) - mean T| > min_norm of |T_hat(t) - mean T_hat| / |T(t) -
 ///   mean T|
@@ -80,6 +89,18 @@ const char* DeltaUnitName(DeltaUnit unit);
 /// Parses "f", "s" or "m"; false (unit untouched) otherwise.
 bool ParseDeltaUnit(std::string_view name, DeltaUnit* unit);
 
+/// Which pairs the RPE takes (see the file comment).
+enum class PairSelection {
+  kAll,     ///< one pair per start index (evo --all_pairs)
+  kSpaced,  ///< consecutive anchors spaced d apart (evo's default)
+};
+
+/// "all" or "spaced".
+const char* PairSelectionName(PairSelection selection);
+
+/// Parses "all" or "spaced"; false (selection untouched) otherwise.
+bool ParsePairSelection(std::string_view name, PairSelection* selection);
+
 /// Options of the RPE.
 struct RpeOptions {
   double delta = 1.0;                    ///< pair distance in `unit`; > 0, an integer for frames
@@ -87,6 +108,7 @@ struct RpeOptions {
   double relative_tolerance =
       0.1;  ///< accepted |L - d| / d for seconds and metres, [0, 1] (evo's 0.1)
   bool pairs_from_reference = false;  ///< measure L on the reference instead of the estimate
+  PairSelection pairs = PairSelection::kAll;  ///< all (evo --all_pairs) or spaced (evo default)
 
   /// True when the options are usable; otherwise says why.
   bool IsValid(std::string* why) const;

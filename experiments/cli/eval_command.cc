@@ -1,5 +1,6 @@
-/// `viomc eval`: ATE, RPE, scale factor and Sim(3) scale of an estimate TUM file against a
-/// ground-truth TUM file, with evo's definitions (evaluation/trajectory_metrics.h).
+/// `viomc eval`: ATE, RPE, scale factor and Sim(3) scale of an estimate pose file against a
+/// ground-truth one (TUM or EuRoC ground-truth CSV), with evo's definitions
+/// (evaluation/trajectory_metrics.h).
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,7 @@ nlohmann::json ToJson(const evaluation::TrajectoryEvaluation& r,
   j["pairs"] = r.rpe.pairs.size();
   j["rpe_delta"] = options.rpe.delta;
   j["rpe_delta_unit"] = evaluation::DeltaUnitName(options.rpe.unit);
+  j["rpe_pairs"] = evaluation::PairSelectionName(options.rpe.pairs);
   j["rpe_trans_rmse"] = r.rpe.translation.rmse;
   j["rpe_trans_mean"] = r.rpe.translation.mean;
   j["rpe_trans_median"] = r.rpe.translation.median;
@@ -44,13 +46,17 @@ nlohmann::json ToJson(const evaluation::TrajectoryEvaluation& r,
 }  // namespace
 
 int RunEval(const std::vector<std::string>& args) {
-  std::string groundtruth, estimate, align = "se3", delta_unit = "s";
+  std::string groundtruth, estimate, align = "se3", delta_unit = "s", pairs = "all",
+                                     format = "auto";
   evaluation::EvaluationOptions options;
   bool json = false;
   po::options_description desc("viomc eval");
   auto add = desc.add_options();
-  add("groundtruth", po::value(&groundtruth), "reference TUM file");
-  add("estimate", po::value(&estimate), "estimated TUM file");
+  add("groundtruth", po::value(&groundtruth), "reference pose file (TUM or EuRoC CSV)");
+  add("estimate", po::value(&estimate), "estimated pose file (TUM or EuRoC CSV)");
+  add("format", po::value(&format)->default_value(format),
+      "pose file format of both files: auto (EuRoC when the first data line has a comma), tum "
+      "or euroc");
   add("align", po::value(&align)->default_value(align), "alignment: none, se3, sim3 or posyaw");
   add("n-align", po::value(&options.alignment.n_align)->default_value(-1),
       "align on the first N matched poses only (-1 = all)");
@@ -60,6 +66,8 @@ int RunEval(const std::vector<std::string>& args) {
       "unit of --delta: f (frames), s (seconds) or m (metres of path)");
   add("delta-tolerance", po::value(&options.rpe.relative_tolerance)->default_value(0.1),
       "accepted relative deviation from --delta for s and m, [0, 1)");
+  add("pairs", po::value(&pairs)->default_value(pairs),
+      "RPE pairs: all (one per start pose, evo --all_pairs) or spaced (evo's default)");
   add("pairs-from-reference", po::bool_switch(&options.rpe.pairs_from_reference),
       "measure the path for -u m on the ground truth instead of the estimate");
   add("max-diff", po::value(&options.association.max_diff_s)->default_value(0.01),
@@ -78,6 +86,11 @@ int RunEval(const std::vector<std::string>& args) {
           "unknown alignment '" + align + "' (valid: none, se3, sim3, posyaw)");
   Require(evaluation::ParseDeltaUnit(delta_unit, &options.rpe.unit), "delta-unit",
           "unknown unit '" + delta_unit + "' (valid: f, s, m)");
+  Require(evaluation::ParsePairSelection(pairs, &options.rpe.pairs), "pairs",
+          "unknown pair selection '" + pairs + "' (valid: all, spaced)");
+  core::PoseFileFormat file_format = core::PoseFileFormat::kAuto;
+  Require(core::ParsePoseFileFormat(format, &file_format), "format",
+          "unknown format '" + format + "' (valid: auto, tum, euroc)");
   if (vm.count("rpe-delta")) {
     Require(vm["delta"].defaulted(), "rpe-delta", "give --delta or --rpe-delta, not both");
     options.rpe.delta = vm["rpe-delta"].as<double>();
@@ -87,8 +100,8 @@ int RunEval(const std::vector<std::string>& args) {
   Require(options.alignment.IsValid(&why), "n-align", why);
   Require(options.rpe.IsValid(&why), "delta", why);
 
-  const std::vector<core::StampedPose> reference = core::ReadTum(groundtruth);
-  const std::vector<core::StampedPose> estimated = core::ReadTum(estimate);
+  const std::vector<core::StampedPose> reference = core::ReadPoses(groundtruth, file_format);
+  const std::vector<core::StampedPose> estimated = core::ReadPoses(estimate, file_format);
   evaluation::TrajectoryEvaluation result;
   try {
     result = evaluation::EvaluateTrajectory(reference, estimated, options);

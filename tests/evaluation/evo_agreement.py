@@ -107,6 +107,13 @@ CASES = [
     # 0.6 s is a whole number of frames at every rate here: at 0.5 s and 25 Hz, 12 and 13 frames
     # tie exactly on the tolerance, and the last ulp of a subtraction would pick the pair.
     ["--align", "none", "--delta", "0.6", "--delta-unit", "s", "--max-diff", "0.004"],
+    # evo's default pair selection (no --all_pairs): its defaults -d 1 -u f, and by path.
+    ["--pairs", "spaced", "--delta", "1", "--delta-unit", "f"],
+    ["--pairs", "spaced", "--align", "sim3", "--delta", "25", "--delta-unit", "f"],
+    ["--pairs", "spaced", "--delta", "2", "--delta-unit", "m"],
+    ["--pairs", "spaced", "--delta", "1.5", "--delta-unit", "m", "--pairs-from-reference"],
+    ["--pairs", "spaced", "--align", "none", "--delta", "0.6", "--delta-unit", "s",
+     "--max-diff", "0.004"],
 ]
 
 

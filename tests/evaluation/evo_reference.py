@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Independent re-implementation, in numpy only, of the trajectory metrics of evo
-(github.com/MichaelGrupp/evo: evo_ape / evo_rpe --all_pairs with -a / -as), for checking
-`viomc eval` without making evo a dependency.
+(github.com/MichaelGrupp/evo: evo_ape, evo_rpe with and without --all_pairs, -a / -as), for
+checking `viomc eval` without making evo a dependency.
 
 Written from the definitions (evo's sync, geometry, filters and metrics modules were read to
 pin down each convention; no code is taken from them), deliberately along different numerical
@@ -174,6 +174,31 @@ def rpe_pairs(stamps, poses, delta, unit, rel_tol):
     return pairs
 
 
+def spaced_pairs(stamps, poses, delta, unit, rel_tol):
+    """evo's default selection (no --all_pairs): consecutive anchor ids."""
+    n = len(poses)
+    if unit == "f":
+        ids = list(range(0, n, int(delta)))
+    elif unit == "m":
+        ids, walked = [], 0.0
+        for i in range(1, n):
+            walked += float(np.linalg.norm(poses[i][:3, 3] - poses[i - 1][:3, 3]))
+            if walked >= delta:
+                ids.append(i)
+                walked = 0.0
+    else:
+        spacing = np.diff(stamps)
+        spacing = spacing[spacing > 0]
+        cap = delta * rel_tol
+        if spacing.size:
+            cap = min(cap, 0.5 * float(np.median(spacing)))
+        ids = [0] if n else []
+        for i in range(1, n):
+            if stamps[i] - stamps[ids[-1]] >= delta - cap:
+                ids.append(i)
+    return list(zip(ids[:-1], ids[1:]))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--groundtruth", required=True)
@@ -184,6 +209,7 @@ def main():
     parser.add_argument("--delta-unit", default="s", choices=["f", "s", "m"])
     parser.add_argument("--delta-tolerance", type=float, default=0.1)
     parser.add_argument("--pairs-from-reference", action="store_true")
+    parser.add_argument("--pairs", default="all", choices=["all", "spaced"])
     parser.add_argument("--max-diff", type=float, default=0.01)
     args = parser.parse_args()
 
@@ -214,8 +240,9 @@ def main():
     ate = stats([np.linalg.norm(a[:3, 3] - q[:3, 3]) for a, q in zip(aligned, ref)])
     ate_rot = stats([math.degrees(angle_of(a[:3, :3].T @ q[:3, :3])) for a, q in zip(aligned, ref)])
 
-    pairs = rpe_pairs(stamps, ref if args.pairs_from_reference else aligned, args.delta,
-                      args.delta_unit, args.delta_tolerance)
+    select = spaced_pairs if args.pairs == "spaced" else rpe_pairs
+    pairs = select(stamps, ref if args.pairs_from_reference else aligned, args.delta,
+                   args.delta_unit, args.delta_tolerance)
     rpe_t, rpe_r = [], []
     for i, j in pairs:
         e = inverse(inverse(ref[i]) @ ref[j]) @ (inverse(aligned[i]) @ aligned[j])
@@ -240,6 +267,7 @@ def main():
         "ate_rot_rmse_deg": ate_rot["rmse"], "ate_rot_mean_deg": ate_rot["mean"],
         "ate_rot_max_deg": ate_rot["max"],
         "pairs": len(pairs), "rpe_delta": args.delta, "rpe_delta_unit": args.delta_unit,
+        "rpe_pairs": args.pairs,
         "rpe_trans_rmse": rpe_trans["rmse"], "rpe_trans_mean": rpe_trans["mean"],
         "rpe_trans_median": rpe_trans["median"], "rpe_trans_max": rpe_trans["max"],
         "rpe_rot_rmse_deg": rpe_rot["rmse"], "rpe_rot_mean_deg": rpe_rot["mean"],

@@ -310,5 +310,61 @@ TEST(TrajectoryMetricsTest, RpeTiesOnRepeatedPosesPickTheFirstIndex) {
   EXPECT_EQ(RpePairs(t_s, poses, options), expected);
 }
 
+TEST(TrajectoryMetricsTest, SpacedPairsByFramesAreConsecutiveMultiplesOfDelta) {
+  // evo without --all_pairs, -d 3 -u f: ids 0, 3, 6, 9 (< n = 11), pairs between consecutive ids.
+  const std::vector<Pose> poses = OnTheXAxis({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10});
+  const std::vector<double> t_s(poses.size(), 0.0);
+  RpeOptions options;
+  options.unit = DeltaUnit::kFrames;
+  options.delta = 3.0;
+  options.pairs = PairSelection::kSpaced;
+  const std::vector<std::pair<size_t, size_t>> expected = {{0, 3}, {3, 6}, {6, 9}};
+  EXPECT_EQ(RpePairs(t_s, poses, options), expected);
+  options.pairs = PairSelection::kAll;
+  EXPECT_EQ(RpePairs(t_s, poses, options).size(), 8u);  // (0, 3) .. (7, 10)
+}
+
+TEST(TrajectoryMetricsTest, SpacedPairsByPathAccumulateAndReset) {
+  // Positions 0, 0.5, 0.25, 0.75, 1, 2.25, 2.5, 3.5 m (binary fractions: the sums are exact),
+  // d = 1 m. Walking: s = 0.5, 0.75, 1.25 -> id 3, reset; 0.25, 1.5 -> id 5, reset; 0.25,
+  // 1.25 -> id 7. Pairs (3, 5), (5, 7).
+  // Rules out: appending index 0 first (adds (0, 3)); carrying s - d over instead of resetting
+  // (s = 0.75 after id 5, so 6 becomes an id); the straight distance from the last id instead of
+  // the path (first id 4, where |x| reaches 1, not 3).
+  const std::vector<Pose> poses = OnTheXAxis({0, 0.5, 0.25, 0.75, 1, 2.25, 2.5, 3.5});
+  const std::vector<double> t_s = {0, 1, 2, 3, 4, 5, 6, 7};
+  RpeOptions options;
+  options.unit = DeltaUnit::kMeters;
+  options.delta = 1.0;
+  options.pairs = PairSelection::kSpaced;
+  const std::vector<std::pair<size_t, size_t>> expected = {{3, 5}, {5, 7}};
+  EXPECT_EQ(RpePairs(t_s, poses, options), expected);
+}
+
+TEST(TrajectoryMetricsTest, SpacedPairsBySecondsStartAtZero) {
+  // t = 0, 0.3, 0.55, 1, 1.4, 2.05, 2.1, 3 s, d = 1 s, tolerance 0.1: the spacings' median is
+  // 0.4 s, so c = min(0.1, 0.2) = 0.1 and an id follows the last one at >= 0.9 s: ids 0, 3
+  // (1 s), 5 (1.05 s), 7 (0.95 s).
+  const std::vector<double> t_s = {0, 0.3, 0.55, 1, 1.4, 2.05, 2.1, 3};
+  const std::vector<Pose> poses = OnTheXAxis({0, 1, 2, 3, 4, 5, 6, 7});
+  RpeOptions options;
+  options.unit = DeltaUnit::kSeconds;
+  options.delta = 1.0;
+  options.pairs = PairSelection::kSpaced;
+  const std::vector<std::pair<size_t, size_t>> expected = {{0, 3}, {3, 5}, {5, 7}};
+  EXPECT_EQ(RpePairs(t_s, poses, options), expected);
+  // On a uniform 25 Hz rate, 1 s spaced equals 25 frames spaced.
+  std::vector<double> uniform(101);
+  for (size_t k = 0; k < uniform.size(); ++k) uniform[k] = 0.04 * static_cast<double>(k);
+  std::vector<double> x(uniform.size(), 0.0);
+  const std::vector<Pose> still = OnTheXAxis(x);
+  RpeOptions frames = options;
+  frames.unit = DeltaUnit::kFrames;
+  frames.delta = 25.0;
+  const std::vector<std::pair<size_t, size_t>> every_25 = {{0, 25}, {25, 50}, {50, 75}, {75, 100}};
+  EXPECT_EQ(RpePairs(uniform, still, options), every_25);
+  EXPECT_EQ(RpePairs(uniform, still, frames), every_25);
+}
+
 }  // namespace
 }  // namespace viomc::evaluation
