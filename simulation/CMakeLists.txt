@@ -2,6 +2,7 @@ add_library(viomc_simulation
   corruption.cc
   imu.cc
   point_cloud.cc
+  pose_spline.cc
   scenario.cc
   scenario_io.cc
   tracker.cc

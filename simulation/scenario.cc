@@ -1,6 +1,9 @@
 #include "simulation/scenario.h"
 
 #include <cmath>
+#include <utility>
+
+#include "core/time.h"
 
 namespace viomc::simulation {
 
@@ -20,12 +23,19 @@ bool TrialOptions::IsValid(std::string* why) const {
 }
 
 World MakeWorld(const WorldOptions& options) {
-  World world;
-  world.options = options;
   core::RandomStream trajectory_rng(options.world_seed, "trajectory");
+  return MakeWorldOnTrajectory(options, SimulateTrajectory(options.trajectory, &trajectory_rng));
+}
+
+World MakeWorldOnTrajectory(WorldOptions options, std::vector<TrajectorySample> trajectory) {
+  World world;
+  if (!trajectory.empty()) {
+    options.trajectory.duration_s = core::ToSeconds(trajectory.back().t_ns);
+  }
+  world.options = options;
+  world.trajectory = std::move(trajectory);
   core::RandomStream points_rng(options.world_seed, "points");
   core::RandomStream tracker_rng(options.world_seed, "tracker");
-  world.trajectory = SimulateTrajectory(options.trajectory, &trajectory_rng);
   world.points = MakePointCloud(options.points, &points_rng);
   world.frames = TrackPoints(world.trajectory, world.points, options.camera, options.g_bc,
                              options.tracker, &tracker_rng);

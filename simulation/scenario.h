@@ -53,6 +53,10 @@ struct World {
 /// Simulates the world from its options (deterministic in world_seed).
 World MakeWorld(const WorldOptions& options);
 
+/// The world on a given trajectory (ticks 0..N, e.g. SampleSplineTrajectory): the points and
+/// tracks are drawn as MakeWorld draws them; options.trajectory.duration_s is set to N ticks.
+World MakeWorldOnTrajectory(WorldOptions options, std::vector<TrajectorySample> trajectory);
+
 /// Which trial: every trial stream is derived from (seed, stream name, setting, trial).
 struct TrialKey {
   uint64_t seed = 0;

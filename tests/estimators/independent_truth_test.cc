@@ -5,11 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "core/so3.h"
 #include "core/time.h"
 #include "experiments/trial_runner.h"
+#include "simulation/pose_spline.h"
 #include "tests/testing/rk4.h"
 
 namespace viomc::experiments {
@@ -63,6 +67,54 @@ TEST(IndependentTruth, NoiseFreeEkfFollowsAnRk4Truth) {
       "noise-free EKF vs RK4 truth over %zu frames: position %.3g m, velocity %.3g m/s, "
       "rotation %.3g rad\n",
       r.estimates.size(), max_pos, max_vel, max_rot);
+  EXPECT_LT(max_pos, 1e-6);
+  EXPECT_LT(max_vel, 1e-7);
+  EXPECT_LT(max_rot, 1e-9);
+}
+
+TEST(IndependentTruth, NoiseFreeEkfFollowsASplineWorld) {
+  // A world on a pose file's trajectory (simulation/pose_spline.h): 20 s of a figure-eight given
+  // at 100 Hz, the points around its bounding box. Its truth is, as in the Brownian world, the
+  // exact zero-order-hold integration of its IMU, so a noise-free trial started at the truth
+  // keeps every innovation at zero and the EKF on the truth to rounding: the bounds of the test
+  // above. A truth that were the spline sampled at the ticks instead would leave the EKF by the
+  // spline's O(dt^2) departure (PoseSpline.*FigureEight*), not rounding.
+  std::vector<core::StampedPose> poses;
+  for (int k = 0; k <= 2200; ++k) {
+    const double t = 0.01 * k, w = 2.0 * M_PI / 10.0;
+    core::StampedPose p;
+    p.t_s = t;
+    p.g.T = core::Vec3(3.0 * std::sin(w * t), 1.5 * std::sin(2 * w * t), 0.2 * std::sin(w * t));
+    p.g.R = core::Exp(core::Vec3(0.05 * std::sin(w * t), 0.1, 0.3 * std::sin(w * t)));
+    poses.push_back(p);
+  }
+  simulation::SplineTrajectoryOptions spline_options;
+  spline_options.duration_s = 20.0;
+  std::vector<simulation::TrajectorySample> samples = simulation::SampleSplineTrajectory(
+      simulation::PoseSpline::Through(poses, 0.01), spline_options);
+  simulation::WorldOptions world_options;
+  simulation::FitPointCloudBox(samples, spline_options.cloud_margin_m, &world_options.points);
+  const simulation::World world =
+      simulation::MakeWorldOnTrajectory(world_options, std::move(samples));
+  simulation::TrialOptions trial_options;
+  trial_options.imu = {0.0, 0.0, 0.0, 0.0};
+  const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, {0, 0, 0});
+  RunOptions run;
+  run.start_state = StartState::kTruth;
+  const TrialRecord r = RunTrial(world, trial, "ekf", SensorsFor(world.options, trial_options, 0.1),
+                                 estimators::EstimatorOptions{}, run);
+  ASSERT_FALSE(r.diverged) << r.diverged_reason;
+  ASSERT_GT(r.estimates.size(), 400u);
+  double max_pos = 0, max_vel = 0, max_rot = 0;
+  for (const core::NavEstimate& e : r.estimates) {
+    const auto& s = world.trajectory.at(static_cast<size_t>(e.x.t_ns / core::kImuPeriodNs));
+    max_pos = std::max(max_pos, (e.x.T_sb - s.T_sb).norm());
+    max_vel = std::max(max_vel, (e.x.V_sb - s.V_sb).norm());
+    max_rot = std::max(max_rot, core::Log(s.R_sb.transpose() * e.x.R_sb).norm());
+  }
+  std::printf("noise-free EKF on a spline world over %zu frames: position %.3g m, velocity %.3g "
+              "m/s, rotation %.3g rad\n",
+              r.estimates.size(), max_pos, max_vel, max_rot);
   EXPECT_LT(max_pos, 1e-6);
   EXPECT_LT(max_vel, 1e-7);
   EXPECT_LT(max_rot, 1e-9);

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -215,6 +217,61 @@ TEST(Cli, HelpShowsDefaultsAsWrittenAndEnumNames) {
     ++sections;
   }
   EXPECT_GE(sections, 2);
+}
+
+TEST(Cli, SimulateFliesAPoseFile) {
+  // A 6 s figure-eight at 50 Hz in EuRoC's layout: knots every 20 ms, the spline from 20 ms to
+  // 5.98 s; --time-offset 1 --keep-duration 4 keeps 4 s, ticks 0..1600.
+  const std::string dir = TempPath("traj"), csv = dir + "_poses.csv", out = dir + "_out";
+  std::ostringstream text;
+  text << "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
+          "q_RS_z []\n";
+  for (int k = 0; k <= 300; ++k) {
+    const double t = 0.02 * k, w = 2.0 * M_PI / 6.0;
+    const double yaw = 0.4 * std::sin(w * t);
+    text << 1000000000LL + 20000000LL * k << "," << 2.0 * std::sin(w * t) << ","
+         << std::sin(2 * w * t) << ",0.5," << std::cos(yaw / 2) << ",0,0," << std::sin(yaw / 2)
+         << "\n";
+  }
+  std::ofstream(csv) << text.str();
+  const auto ok = RunViomc("simulate --trajectory " + csv + " --time-offset 1 --keep-duration 4 "
+                           "--cloud-margin 3 --out " + out);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("trajectory from " + csv), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("4.000 s"), std::string::npos) << ok.out;
+  const std::string tum = ReadText(fs::path(out) / "groundtruth.tum");
+  EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 1601);
+  // The points fill the path's box grown by 3 m: |x| <= 2 + 3, |y| <= 1 + 3, z in [-2.5, 3.5].
+  std::istringstream points(ReadText(fs::path(out) / "points.csv"));
+  std::string line;
+  std::getline(points, line);  // header
+  int count = 0;
+  while (std::getline(points, line)) {
+    double id, x, y, z;
+    char c;
+    std::istringstream(line) >> id >> c >> x >> c >> y >> c >> z;
+    EXPECT_LE(std::abs(x), 5.0 + 1e-9) << line;
+    EXPECT_LE(std::abs(y), 4.0 + 1e-9) << line;
+    EXPECT_TRUE(z >= -2.5 - 1e-9 && z <= 3.5 + 1e-9) << line;
+    ++count;
+  }
+  EXPECT_EQ(count, 1000);
+  // Bad input: one line naming file:line or the option, exit 2, no folder.
+  std::ofstream(dir + "_bad.tum") << "0 0 0 0 0 0 0 1\n0.1 0 0 zero 0 0 0 1\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--trajectory " + dir + "_bad.tum", dir + "_bad.tum:2: tz 'zero'"},
+      {"--trajectory " + csv + " --duration 10", "--duration:"},
+      {"--trajectory " + csv + " --time-offset 6", csv + ": the trajectory leaves fewer"},
+      {"--trajectory " + csv + " --knot-spacing=-1", "--knot-spacing"},
+      {"--trajectory " + csv + " --trajectory-format kitti", "--trajectory-format"},
+  };
+  for (const auto& [args, needle] : bad) {
+    const auto b = RunViomc("simulate " + args + " --out " + dir + "_none");
+    EXPECT_EQ(b.exit_code, 2) << args;
+    EXPECT_NE(b.err.find(needle), std::string::npos) << args << "\n" << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+    EXPECT_FALSE(fs::exists(dir + "_none")) << args;
+  }
 }
 
 }  // namespace
