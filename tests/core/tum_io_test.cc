@@ -11,10 +11,13 @@
 namespace viomc::core {
 namespace {
 
-/// The message of the InvalidInput that ParseTum throws on `text` ("" if none).
-std::string ParseError(const std::string& text) {
+/// The message of the InvalidInput that parse (ParseTum by default) throws on `text` under the
+/// name `name` ("" if none).
+std::string ParseError(const std::string& text, const std::string& name = "f.tum",
+                       std::vector<StampedPose> (*parse)(const std::string&,
+                                                         const std::string&) = ParseTum) {
   try {
-    ParseTum(text, "f.tum");
+    parse(text, name);
   } catch (const InvalidInput& e) {
     return e.what();
   }
@@ -90,12 +93,7 @@ TEST(TumIoTest, ReadsAFile) {
 
 /// The message of the InvalidInput that ParseEurocGroundTruth throws on `text` ("" if none).
 std::string EurocError(const std::string& text) {
-  try {
-    ParseEurocGroundTruth(text, "gt.csv");
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "";
+  return ParseError(text, "gt.csv", ParseEurocGroundTruth);
 }
 
 TEST(EurocGroundTruthTest, ReadsNanosecondsPositionAndWxyzQuaternion) {

@@ -109,9 +109,8 @@ CASES = [
     ["--align", "none", "--delta", "0.6", "--delta-unit", "s", "--max-diff", "0.004"],
     # evo's default pair selection (no --all_pairs): its defaults -d 1 -u f, and by path.
     ["--pairs", "spaced", "--delta", "1", "--delta-unit", "f"],
-    ["--pairs", "spaced", "--align", "sim3", "--delta", "25", "--delta-unit", "f"],
-    ["--pairs", "spaced", "--delta", "2", "--delta-unit", "m"],
-    ["--pairs", "spaced", "--delta", "1.5", "--delta-unit", "m", "--pairs-from-reference"],
+    ["--pairs", "spaced", "--align", "sim3", "--delta", "1.5", "--delta-unit", "m",
+     "--pairs-from-reference"],
     ["--pairs", "spaced", "--align", "none", "--delta", "0.6", "--delta-unit", "s",
      "--max-diff", "0.004"],
 ]

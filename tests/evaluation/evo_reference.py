@@ -145,6 +145,16 @@ def bounded_search(length, n, target, lower, upper):
     return None
 
 
+def seconds_tolerance(stamps, delta, rel_tol):
+    """The tolerance of the seconds unit: rel_tol * delta, capped at half the median spacing."""
+    spacing = np.diff(stamps)
+    spacing = spacing[spacing > 0]
+    tol = delta * rel_tol
+    if spacing.size:
+        tol = min(tol, 0.5 * float(np.median(spacing)))
+    return tol
+
+
 def rpe_pairs(stamps, poses, delta, unit, rel_tol):
     n = len(poses)
     if unit == "f":
@@ -158,11 +168,7 @@ def rpe_pairs(stamps, poses, delta, unit, rel_tol):
         def length_from(i):
             return lambda j: float(np.sum(steps[i:max(j, i)])) if j >= i else 0.0
     else:
-        spacing = np.diff(stamps)
-        spacing = spacing[spacing > 0]
-        tol = delta * rel_tol
-        if spacing.size:
-            tol = min(tol, 0.5 * float(np.median(spacing)))
+        tol = seconds_tolerance(stamps, delta, rel_tol)
 
         def length_from(i):
             return lambda j: float(stamps[min(j, n - 1)] - stamps[i]) if j >= i else 0.0
@@ -187,11 +193,7 @@ def spaced_pairs(stamps, poses, delta, unit, rel_tol):
                 ids.append(i)
                 walked = 0.0
     else:
-        spacing = np.diff(stamps)
-        spacing = spacing[spacing > 0]
-        cap = delta * rel_tol
-        if spacing.size:
-            cap = min(cap, 0.5 * float(np.median(spacing)))
+        cap = seconds_tolerance(stamps, delta, rel_tol)
         ids = [0] if n else []
         for i in range(1, n):
             if stamps[i] - stamps[ids[-1]] >= delta - cap:

@@ -132,8 +132,8 @@ void CheckSampledFigureEight(double a_m, double period_s, double duration_s) {
   // (1) The truth is the exact integration of its IMU: the Brownian world's test and bounds
   // (Trajectory.NoiseFreeImuIntegratesToTheGroundTruth).
   const Vec3 g = options.gravity_s;
-  core::Kinematics x{t[0].R_sb, t[0].T_sb, t[0].V_sb};
-  double max_pos = 0, max_vel = 0, max_rot = 0;
+  const testing::Rk4Deviation d = testing::MaxRk4Deviation(t, dt, g, 2);
+  const double max_pos = d.position, max_vel = d.velocity, max_rot = d.rotation;
   // (2) It lands on the spline's rotation and velocity at every tick (to rounding), and its
   // position departs from the spline's by the trapezoid rule's error at most: with V exact at
   // both ends of a tick and the specific force constant over it, T_k+1 - T_k is dt (V_k +
@@ -142,11 +142,6 @@ void CheckSampledFigureEight(double a_m, double period_s, double duration_s) {
   double spline_rot = 0, spline_vel = 0, spline_pos = 0;
   const double jerk = MaxJerk(spline, spline.BeginS(), spline.EndS(), dt);
   for (size_t k = 0; k + 1 < t.size(); ++k) {
-    x = testing::Rk4(x, t[k].gyro_b, t[k].accel_b, dt, g, 2);
-    x.R_sb = core::NearestRotation(x.R_sb);
-    max_pos = std::max(max_pos, (x.T_sb - t[k + 1].T_sb).norm());
-    max_vel = std::max(max_vel, (x.V_sb - t[k + 1].V_sb).norm());
-    max_rot = std::max(max_rot, core::Log(x.R_sb.transpose() * t[k + 1].R_sb).norm());
     const SplineState s = spline.Evaluate(spline.BeginS() + core::ToSeconds(t[k + 1].t_ns));
     spline_rot = std::max(spline_rot, core::Log(s.R_sb.transpose() * t[k + 1].R_sb).norm());
     spline_vel = std::max(spline_vel, (s.V_sb - t[k + 1].V_sb).norm());

@@ -101,17 +101,9 @@ TEST(Trajectory, NoiseFreeImuIntegratesToTheGroundTruth) {
   // spatial alpha_s as constant over each tick instead of the body-frame IMU errs by 1e-4 m after
   // 1 s and 1.8 m over the 80 s of the default world.
   const auto t = Simulate(0);
-  const Vec3 g = TrajectoryOptions().gravity_s;
-  const double dt = core::ToSeconds(core::kImuPeriodNs);
-  core::Kinematics x{t[0].R_sb, t[0].T_sb, t[0].V_sb};
-  double max_pos = 0, max_vel = 0, max_rot = 0;
-  for (size_t k = 0; k + 1 < t.size(); ++k) {
-    x = testing::Rk4(x, t[k].gyro_b, t[k].accel_b, dt, g, 2);
-    x.R_sb = core::NearestRotation(x.R_sb);
-    max_pos = std::max(max_pos, (x.T_sb - t[k + 1].T_sb).norm());
-    max_vel = std::max(max_vel, (x.V_sb - t[k + 1].V_sb).norm());
-    max_rot = std::max(max_rot, core::Log(x.R_sb.transpose() * t[k + 1].R_sb).norm());
-  }
+  const testing::Rk4Deviation d = testing::MaxRk4Deviation(
+      t, core::ToSeconds(core::kImuPeriodNs), TrajectoryOptions().gravity_s, 2);
+  const double max_pos = d.position, max_vel = d.velocity, max_rot = d.rotation;
   EXPECT_LT(max_pos, 1e-6);
   EXPECT_LT(max_vel, 1e-7);
   EXPECT_LT(max_rot, 1e-9);
