@@ -37,6 +37,8 @@ class PriorFactor final : public ceres::CostFunction {
   const std::vector<Variable>& variables() const { return variables_; }
   const Eigen::MatrixXd& J() const { return J_; }
   const Eigen::VectorXd& r0() const { return r0_; }
+  /// The linearization point x0: one ambient vector per variable, in order.
+  const std::vector<std::vector<double>>& x0() const { return x0_; }
 
  private:
   std::vector<Variable> variables_;

@@ -1,5 +1,7 @@
 #include "estimators/factors/reprojection_factor.h"
 
+#include <algorithm>
+
 #include "estimators/factors/pose_manifold.h"
 
 namespace viomc::estimators::factors {
@@ -52,6 +54,23 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
     jacobian_out2 = d_r_d_h * d_h_d_l;
   }
   return true;
+}
+
+FixedAnchorReprojectionFactor::FixedAnchorReprojectionFactor(const core::Vec2& uv,
+                                                             double sigma_px,
+                                                             const core::PinholeCamera* camera,
+                                                             const core::Pose& g_bc,
+                                                             const double* pose_a)
+    : factor_(uv, sigma_px, camera, g_bc) {
+  std::copy_n(pose_a, 7, pose_a_);
+}
+
+bool FixedAnchorReprojectionFactor::Evaluate(double const* const* parameters, double* residuals,
+                                             double** jacobians) const {
+  const double* blocks[3] = {pose_a_, parameters[0], parameters[1]};
+  double* full[3] = {nullptr, jacobians ? jacobians[0] : nullptr,
+                     jacobians ? jacobians[1] : nullptr};
+  return factor_.Evaluate(blocks, residuals, jacobians ? full : nullptr);
 }
 
 AnchorReprojectionFactor::AnchorReprojectionFactor(const core::Vec2& uv, double sigma_px,

@@ -46,6 +46,25 @@ class ReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 7, 3> {
   core::Pose g_bc_;
 };
 
+/// The residual of a sighting of a landmark anchored in a constant pose g_a (a copy of the pose
+/// of its first window frame, kept for the landmark's life: swf.h, "Landmarks in the prior"):
+/// ReprojectionFactor's residual and Jacobians with pose_a held at that copy; parameters pose_i
+/// (7), landmark (3).
+class FixedAnchorReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 3> {
+ public:
+  /// pose_a: the anchor's 7-number pose block, copied.
+  FixedAnchorReprojectionFactor(const core::Vec2& uv, double sigma_px,
+                                const core::PinholeCamera* camera, const core::Pose& g_bc,
+                                const double* pose_a);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  ReprojectionFactor factor_;
+  double pose_a_[7];
+};
+
 /// The residual of the sighting in the anchor frame: parameter landmark (3).
 class AnchorReprojectionFactor final : public ceres::SizedCostFunction<2, 3> {
  public:

@@ -17,6 +17,7 @@
 #include "estimators/factors/pose_manifold.h"
 #include "estimators/factors/prior_factor.h"
 #include "estimators/factors/schur_complement.h"
+#include "estimators/swf/marginalization.h"
 #include "estimators/swf/window.h"
 #include "estimators/triangulation.h"
 
@@ -58,6 +59,7 @@ class Swf::Impl {
         options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
     window_ = std::make_unique<Window>(
         sensors_, loss_.get(), options_.max_landmarks * (options_.free_ended_landmarks ? 2 : 1));
+    window_->set_fixed_anchors(options_.landmarks_in_prior);
   }
 
   void Initialize(const core::NavState& x0, const core::NavCovariance& P0);
@@ -118,8 +120,15 @@ void Swf::Impl::Initialize(const core::NavState& x0, const core::NavCovariance& 
 void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 
 void Swf::Impl::RemoveOldest() {
+  if (options_.landmarks_in_prior) {
+    Marginalized m = MarginalizeOldestKeepingLandmarks(window_.get(),
+                                                       options_.first_estimate_jacobians);
+    window_->RemoveOldest(&m.eliminated);
+    window_->SetPrior(std::move(m.prior));
+    return;
+  }
   std::unique_ptr<PriorFactor> new_prior;
-  if (options_.reanchor_landmarks) ReanchorLeaving();
+  if (options_.reanchor_landmarks) ReanchorLeaving();  // (not with landmarks_in_prior: above)
   if (options_.marginalize) new_prior = MarginalizeOldest();
   window_->RemoveOldest();
   if (options_.marginalize) {
@@ -238,7 +247,7 @@ void Swf::Impl::TriangulateNew() {
     }
     auto l = std::make_unique<Landmark>();
     l->track_id = track;
-    l->anchor_id = pending.front().state_id;
+    window_->AnchorAt(l.get(), pending.front().state_id);
     double candidate[3];
     l->inverse_depth = candidate;
     Eigen::Map<Vec3>(l->inverse_depth) = inverse_depth;
@@ -315,14 +324,24 @@ int Swf::Impl::Solve() {
   // blocks to eliminate by a greedy independent set, which also took half the motion blocks:
   // e-blocks of mixed sizes, so its generic (not the 2x3x6-specialized) Schur eliminator ran.
   if (!window_->landmarks().empty()) {
+    // Landmarks in the prior (landmarks_in_prior) are coupled by it, so they are not an
+    // independent set: they follow the states, each in a group of its own, in slot order.
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (const auto& [track, l] : window_->landmarks())
-      ordering->AddElementToGroup(l->inverse_depth, 0);
+    std::vector<double*> in_prior;
+    for (const auto& [track, l] : window_->landmarks()) {
+      if (window_->InPrior(*l)) {
+        in_prior.push_back(l->inverse_depth);
+      } else {
+        ordering->AddElementToGroup(l->inverse_depth, 0);
+      }
+    }
+    std::sort(in_prior.begin(), in_prior.end());
     int group = 1;
     for (const auto& s : window_->states()) {
       ordering->AddElementToGroup(s->pose, group++);
       ordering->AddElementToGroup(s->motion, group++);
     }
+    for (double* values : in_prior) ordering->AddElementToGroup(values, group++);
     o.linear_solver_ordering = ordering;
   }
   ceres::Solver::Summary summary;
@@ -347,7 +366,9 @@ void Swf::Impl::Gate() {
     }
     if (ended) window_->EndTrack(track);
     const double rho = l->inverse_depth[2];
-    if (l->sightings.size() < 2 || !(rho > 0.5 / options_.max_depth)) remove.push_back(track);
+    if ((l->sightings.size() < 2 || !(rho > 0.5 / options_.max_depth)) && !window_->InPrior(*l)) {
+      remove.push_back(track);
+    }
   }
   for (int64_t track : remove) window_->RemoveLandmark(track);
 }
@@ -374,11 +395,17 @@ void Swf::Impl::UpdateLatest() {
   const auto& states = window_->states();
   latest_.x = states.back()->Nav();
   std::vector<Variable> dense, eliminated;
+  // Landmarks in the prior are coupled by it: dense, first (the newest state stays last).
+  for (const auto& [track, l] : window_->landmarks()) {
+    if (window_->InPrior(*l)) dense.push_back(l->Variable());
+  }
   for (const auto& s : states) {
     if (!window_->problem().IsParameterBlockConstant(s->pose)) dense.push_back(s->PoseVariable());
     dense.push_back(s->MotionVariable());
   }
-  for (const auto& [track, l] : window_->landmarks()) eliminated.push_back(l->Variable());
+  for (const auto& [track, l] : window_->landmarks()) {
+    if (!window_->InPrior(*l)) eliminated.push_back(l->Variable());
+  }
   NormalEquations eq;
   latest_.P.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (!factors::BuildNormalEquations(window_->AllFactors(), dense, eliminated, &eq) ||

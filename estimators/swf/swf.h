@@ -37,6 +37,15 @@
 /// marginalized into a new linear prior over the states they touch (Schur complement, fixed
 /// linearization point); without, they are dropped and the new oldest pose is held constant to
 /// fix the gauge (its covariance is then relative to that pose).
+///
+/// Landmarks in the prior (landmarks_in_prior; marginalization.h has the math): every landmark
+/// is anchored in a constant copy of its first frame's pose, so it stays one variable for its
+/// whole track. When a state leaves, the prior, its IMU factor and all its sightings are
+/// marginalized together with the landmarks no kept state sees; the landmarks that kept states
+/// still see stay as variables of the new prior (never removed while it reads them), which then
+/// couples them with the states, so the solver eliminates only the landmarks outside the prior
+/// first (Solve) and the covariance treats those in it as dense variables. With
+/// first_estimate_jacobians the marginalized factors are linearized at the prior's points.
 #pragma once
 
 #include <memory>

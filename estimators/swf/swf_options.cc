@@ -27,6 +27,15 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
          &O::reanchor_landmarks,
          {},
          "a tracked landmark outlives its anchor (moved to its next sighting's state)"},
+        {"landmarks-in-prior",
+         &O::landmarks_in_prior,
+         {},
+         "a landmark stays one variable for its whole track; what leaving states saw of it is "
+         "marginalized into the prior, which keeps it as a variable"},
+        {"first-estimate-jacobians",
+         &O::first_estimate_jacobians,
+         {},
+         "with landmarks-in-prior: linearize what enters the prior at its first estimates"},
         {"min-track-views", &O::min_track_views, InRange(2, 100),
          "window sightings before a track is triangulated"},
     };
@@ -58,7 +67,12 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
 }
 
 bool SwfOptions::IsValid(std::string* why) const {
-  return core::CheckOptions(Table(), *this, why) && CheckDepthRange(min_depth, max_depth, why);
+  if (!core::CheckOptions(Table(), *this, why)) return false;
+  if (landmarks_in_prior && !marginalize) {
+    if (why) *why = "landmarks-in-prior needs marginalize true";
+    return false;
+  }
+  return CheckDepthRange(min_depth, max_depth, why);
 }
 
 }  // namespace viomc::estimators::swf

@@ -32,6 +32,16 @@ struct SwfOptions {
   /// its next sighting's state and lives on (swf.h, "Re-anchoring"); the leaving state's
   /// sighting of it is dropped. false: it is marginalized with its anchor and its track restarts.
   bool reanchor_landmarks = false;
+  /// A landmark is anchored in a constant copy of its first frame's pose and stays one
+  /// variable for its whole track: when a state leaves, its sightings of landmarks that live on
+  /// are marginalized exactly into the prior, which then holds those landmarks as variables
+  /// (marginalization.h). Needs marginalize; takes precedence over reanchor_landmarks. false:
+  /// landmarks leave with their anchor state.
+  bool landmarks_in_prior = false;
+  /// With landmarks_in_prior: the factors marginalized into the prior are linearized at the
+  /// prior's linearization point for every variable already in it (first-estimate Jacobians,
+  /// marginalization.h); false: at the current values.
+  bool first_estimate_jacobians = true;
   int min_track_views = 3;        ///< window sightings a track needs to be triangulated, [2, 100]
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0

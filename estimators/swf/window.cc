@@ -105,6 +105,20 @@ void Window::SetPrior(std::unique_ptr<factors::PriorFactor> prior) {
   }
 }
 
+bool Window::InPrior(const Landmark& l) const {
+  if (!prior_block_) return false;
+  for (const factors::Variable& v : prior_->variables()) {
+    if (v.values == l.inverse_depth) return true;
+  }
+  return false;
+}
+
+void Window::AnchorAt(Landmark* l, int64_t anchor_id) {
+  l->anchor_id = anchor_id;
+  l->fixed_anchor = fixed_anchors_;
+  if (fixed_anchors_) std::copy_n(FindState(anchor_id)->pose, kPoseAmbient, l->anchor_pose);
+}
+
 bool Window::InPrior(const State& s) const {
   if (!prior_block_) return false;
   for (const factors::Variable& v : prior_->variables()) {
@@ -144,12 +158,12 @@ std::vector<factors::ImuStep> Window::DropNewest() {
     const auto it = landmarks_.find(track);
     if (it != landmarks_.end()) {
       Landmark& l = *it->second;
-      if (l.anchor_id == n.id) {
+      if (l.anchor_id == n.id && !l.fixed_anchor) {
         RemoveLandmark(track);
         continue;
       }
       RemoveSightingIn(&l, n.id);
-      if (l.sightings.size() < 2) RemoveLandmark(track);
+      if (l.sightings.size() < 2 && !InPrior(l)) RemoveLandmark(track);
     }
     const auto p = pending_.find(track);
     if (p != pending_.end() && !p->second.empty() && p->second.back().state_id == n.id) {
@@ -174,18 +188,19 @@ std::vector<int64_t> Window::AnchoredIn(int64_t state_id) const {
   return anchored;
 }
 
-void Window::RemoveOldest() {
+void Window::RemoveOldest(const std::vector<int64_t>* eliminated) {
   State& o = *states_.front();
   State& next = *states_[1];
-  const std::vector<int64_t> anchored = AnchoredIn(o.id);
-  // Sightings in o of landmarks anchored later (not made by this smoother) are dropped.
+  const std::vector<int64_t> removed = eliminated ? *eliminated : AnchoredIn(o.id);
+  SetPrior(nullptr);  // first: it may read the landmarks removed below
+  // Sightings in o of landmarks that stay are dropped (marginalized with o when eliminated is
+  // given; otherwise not made by this smoother, whose landmarks are anchored in o or later).
   for (const auto& [track, uv] : o.sightings) {
     const auto it = landmarks_.find(track);
-    if (it == landmarks_.end() || it->second->anchor_id == o.id) continue;
+    if (it == landmarks_.end() || (!eliminated && it->second->anchor_id == o.id)) continue;
     RemoveSightingIn(it->second.get(), o.id);
   }
-  for (int64_t track : anchored) RemoveLandmark(track);
-  SetPrior(nullptr);
+  for (int64_t track : removed) RemoveLandmark(track);
   RemoveResidual(next.imu_block);
   next.imu_block = nullptr;
   next.imu.reset();
@@ -223,7 +238,11 @@ void Window::AddSightings(const core::FeatureFrame& f) {
 Sighting Window::MakeSighting(const Landmark& l, int64_t state_id, const Vec2& uv) {
   Sighting s;
   s.state_id = state_id;
-  if (state_id == l.anchor_id) {
+  if (l.fixed_anchor) {
+    s.cost = std::make_unique<factors::FixedAnchorReprojectionFactor>(
+        uv, sensors_.assumed_sigma_px, &sensors_.camera, sensors_.g_bc, l.anchor_pose);
+    s.blocks = {FindState(state_id)->pose, l.inverse_depth};
+  } else if (state_id == l.anchor_id) {
     s.cost = std::make_unique<factors::AnchorReprojectionFactor>(uv, sensors_.assumed_sigma_px,
                                                                  &sensors_.camera);
     s.blocks = {l.inverse_depth};

@@ -57,10 +57,14 @@ struct Sighting {
   ceres::ResidualBlockId block = nullptr;
 };
 
-/// An inverse-depth landmark anchored in the camera of state anchor_id.
+/// An inverse-depth landmark anchored in the camera of state anchor_id, or, with fixed anchors
+/// (Window::set_fixed_anchors), in the camera of the constant pose anchor_pose: a copy of that
+/// state's pose when the landmark was made, kept for its life.
 struct Landmark {
   int64_t track_id = 0;
   int64_t anchor_id = 0;
+  bool fixed_anchor = false;
+  double anchor_pose[factors::kPoseAmbient] = {0, 0, 0, 1, 0, 0, 0};
   double* inverse_depth = nullptr;  ///< (alpha, beta, rho): its slot of Window's landmark values
   int slot = -1;
   std::vector<Sighting> sightings;
@@ -81,6 +85,12 @@ class Window {
   /// least squares); both not owned and outliving the window. Room for `slots` landmarks.
   Window(const SensorModel& sensors, ceres::LossFunction* loss, int slots);
 
+  /// Landmarks made from now on are anchored in a constant copy of their anchor state's pose
+  /// (every sighting a FixedAnchorReprojectionFactor), so they may outlive that state.
+  void set_fixed_anchors(bool on) { fixed_anchors_ = on; }
+  /// Sets l's anchor state (and, with fixed anchors, copies its pose into l->anchor_pose).
+  void AnchorAt(Landmark* l, int64_t anchor_id);
+
   /// Empties the window into a new problem that holds one state with the values x0 (no prior).
   void Reset(const core::NavState& x0);
 
@@ -99,8 +109,10 @@ class Window {
   /// fewer than two sightings, and its pending sightings; returns its IMU interval's steps.
   std::vector<factors::ImuStep> DropNewest();
   /// Removes the oldest state: its sightings, the landmarks anchored in it, the prior, the IMU
-  /// factor out of it, its pending sightings and its blocks.
-  void RemoveOldest();
+  /// factor out of it, its pending sightings and its blocks. With `eliminated` (landmarks in the
+  /// prior, swf.h): the landmarks removed are exactly those tracks, and every other landmark
+  /// stays (it only loses its sighting in the oldest state).
+  void RemoveOldest(const std::vector<int64_t>* eliminated = nullptr);
   /// The tracks of the landmarks anchored in state `state_id`.
   std::vector<int64_t> AnchoredIn(int64_t state_id) const;
 
@@ -108,6 +120,9 @@ class Window {
   void SetPrior(std::unique_ptr<factors::PriorFactor> prior);
   /// True when the prior constrains a block of s.
   bool InPrior(const State& s) const;
+  /// True when the prior constrains landmark l (a variable of the prior: never removed while so).
+  bool InPrior(const Landmark& l) const;
+  const factors::PriorFactor* prior() const { return prior_block_ ? prior_.get() : nullptr; }
 
   /// Records the frame's tracks in the newest state: a sighting for each landmark (unless its
   /// track was ended), a pending sighting otherwise; pending tracks the frame lacks are dropped.
@@ -168,6 +183,7 @@ class Window {
   std::unique_ptr<factors::PriorFactor> prior_;
   ceres::ResidualBlockId prior_block_ = nullptr;
   int64_t next_state_id_ = 0;
+  bool fixed_anchors_ = false;
   /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), `slots`
   /// slots in one array allocated once. Their address order is thus their slot order, which
   /// depends only on the trial (free slots are reused last-freed first), so the solver's

@@ -18,6 +18,8 @@ viomc_add_test(viomc_marginalization_test SOURCES factors/marginalization_test.c
                LIBS viomc_estimators)
 # The smoother on whole trials (factory + trial runner) and `viomc run --estimator swf`.
 viomc_add_test(viomc_swf_window_test SOURCES swf_window_test.cc LIBS viomc_estimators)
+viomc_add_test(viomc_swf_marginalization_test SOURCES swf_marginalization_test.cc
+               LIBS viomc_estimators)
 viomc_add_test(viomc_swf_trial_test SOURCES swf_trial_test.cc LIBS viomc_experiments)
 target_compile_definitions(viomc_swf_trial_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_swf_trial_test viomc)

@@ -1,0 +1,322 @@
+/// The smoother's marginalization with landmarks in the prior (estimators/swf/marginalization.h):
+/// the prior it builds holds each piece of information once, and with first-estimate Jacobians
+/// none along global position and yaw.
+#include "estimators/swf/marginalization.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <functional>
+
+#include "core/so3.h"
+#include "estimators/factors/normal_equations.h"
+#include "estimators/factors/pose_manifold.h"
+#include "estimators/factors/schur_complement.h"
+#include "estimators/swf/window.h"
+#include "estimators/triangulation.h"
+
+namespace viomc::estimators::swf {
+namespace {
+
+using core::Vec3;
+using factors::NormalEquations;
+using factors::PriorFactor;
+using factors::Variable;
+
+constexpr int kStates = 5;
+constexpr int kPoints = 8;
+/// Which states see point k (bit i: state i). Points 0 and 6 are seen only by states 0 and 1,
+/// so they leave with state 1; the others live on in the prior or never enter it (point 5).
+constexpr int kSeen[kPoints] = {0b00011, 0b11111, 0b01101, 0b10110,
+                                0b00111, 0b11100, 0b00011, 0b01010};
+
+/// Five states 0.1 s apart moving along x at ~1 m/s, turning slightly, with eight points 4-6 m
+/// in front; sightings a fraction of a pixel off the projections, landmarks and IMU factors a
+/// little off the states, so that residuals are not zero. Landmarks are anchored in constant
+/// copies of their first state's pose (Window::set_fixed_anchors), no robust loss.
+struct Scene {
+  SensorModel sensors;
+  Window window{sensors, nullptr, 16};
+  std::vector<Vec3> points;
+
+  /// start_prior: the information of the prior on state 0 (b = 0.1 H 1: not at its minimum).
+  explicit Scene(const Eigen::Matrix<double, 15, 15>& start_prior) {
+    window.set_fixed_anchors(true);
+    std::vector<core::NavState> x(kStates);
+    for (int i = 0; i < kStates; ++i) {
+      x[i].t_ns = i * 100'000'000;
+      x[i].R_sb = core::Exp(Vec3(0.02 * i, -0.01 * i, 0.05 * i));
+      x[i].T_sb = Vec3(0.1 * i, 0.02 * i * i, 0.01 * i);
+      x[i].V_sb = Vec3(1.0, 0.04 * i, 0.1);
+      x[i].b_g = Vec3(1e-3, -2e-3, 5e-4);
+      x[i].b_a = Vec3(0.01, 0.02, -0.01);
+    }
+    const core::Pose g_sc2 = core::Pose{x[2].R_sb, x[2].T_sb} * sensors.g_bc;
+    for (int k = 0; k < kPoints; ++k) {
+      points.push_back(g_sc2 * Vec3(0.4 * std::sin(k), 0.3 * std::cos(1.7 * k), 4.0 + 0.3 * k));
+    }
+    window.Reset(x[0]);
+    NormalEquations eq;
+    State& s0 = *window.states().front();
+    eq.variables = {s0.PoseVariable(), s0.MotionVariable()};
+    eq.offsets = {0, 6};
+    eq.H = start_prior;
+    eq.b = 0.1 * start_prior * Eigen::VectorXd::Ones(15);
+    window.SetPrior(PriorFactor::FromNormalEquations(eq));
+    for (int i = 0; i < kStates; ++i) {
+      if (i > 0) {
+        factors::ImuPreintegration p(x[i - 1].b_g, x[i - 1].b_a, sensors.imu);
+        // 40 ticks of 2.5 ms as the simulator's IMU gives them (one 0.1 s step would lack
+        // the position noise of the ticks and make the factor ~1e8 times stiffer).
+        p.Integrate(std::vector<factors::ImuStep>(
+            40, factors::ImuStep{Vec3(0.2, -0.1, 0.5), Vec3(0.3, 0.1, 9.9), 0.0025}));
+        window.AddState(x[i].t_ns, x[i],
+                        std::make_unique<factors::ImuFactor>(p, sensors.gravity_s));
+      }
+      const core::Pose g_sc = core::Pose{x[i].R_sb, x[i].T_sb} * sensors.g_bc;
+      core::FeatureFrame f;
+      f.t_ns = x[i].t_ns;
+      for (int k = 0; k < kPoints; ++k) {
+        if (!(kSeen[k] >> i & 1)) continue;
+        const core::Vec2 uv = sensors.camera.Project(g_sc.Inverse() * points[k]);
+        f.features.push_back({k, uv + 0.3 * core::Vec2(std::sin(3.0 * k + i), std::cos(k - i))});
+      }
+      window.AddSightings(f);
+      for (int k = 0; k < kPoints; ++k) {
+        if ((kSeen[k] & ((1 << i) - 1)) || !(kSeen[k] >> i & 1)) continue;  // first seen in i
+        auto l = std::make_unique<Landmark>();
+        l->track_id = k;
+        window.AnchorAt(l.get(), window.states().back()->id);
+        double values[3];
+        l->inverse_depth = values;
+        Eigen::Map<Vec3> values_out(values);
+        values_out = PointToInverseDepth(g_sc.Inverse() * points[k]) + Vec3(1e-3, -2e-3, 3e-3);
+        EXPECT_TRUE(window.AddLandmark(std::move(l)));
+      }
+    }
+  }
+
+  /// Marginalizes the oldest state as the smoother does (Swf's RemoveOldest).
+  std::vector<int64_t> MarginalizeOldest(bool first_estimates) {
+    Marginalized m = MarginalizeOldestKeepingLandmarks(&window, first_estimates);
+    EXPECT_NE(m.prior, nullptr);
+    window.RemoveOldest(&m.eliminated);
+    window.SetPrior(std::move(m.prior));
+    return m.eliminated;
+  }
+
+  /// The landmark variable whose values are at `values`, nullptr if none.
+  const Landmark* LandmarkAt(const double* values) const {
+    for (const auto& [track, l] : window.landmarks()) {
+      if (l->inverse_depth == values) return l.get();
+    }
+    return nullptr;
+  }
+};
+
+Eigen::Matrix<double, 15, 15> DiagonalPrior() {
+  Eigen::Matrix<double, 15, 1> d;
+  d << 1e4, 2e4, 3e4, 1e4, 1e4, 1e4, 1e2, 1e2, 1e2, 1e6, 1e6, 1e6, 1e4, 1e4, 1e4;
+  return d.asDiagonal();
+}
+
+/// Every variable of the window's problem, states first (window order), then the landmarks (by
+/// track).
+std::vector<Variable> WindowVariables(Window& window) {
+  std::vector<Variable> v;
+  for (const auto& s : window.states()) {
+    v.push_back(s->PoseVariable());
+    v.push_back(s->MotionVariable());
+  }
+  for (const auto& [track, l] : window.landmarks()) v.push_back(l->Variable());
+  return v;
+}
+
+TEST(SwfMarginalization, ThePriorIsTheMarginalOfTheBatchInformation) {
+  // Marginalizing states 0 and 1 one after the other (with the landmarks that leave with them)
+  // and adding the factors that stay must give the same normal equations over the kept
+  // variables as the batch: every factor of the window linearized at the same values, states
+  // 0, 1 and the leaving landmarks eliminated by one Schur complement. The values do not change
+  // between the steps, so the linearization point is the same and, the problem being linear-
+  // Gaussian at that point, the two are equal up to rounding and the prior's eigenvalue floor
+  // (1e-10 of the largest scaled eigenvalue): 1e-6 in the Jacobi-scaled equations, whose
+  // entries are at most 1 in size. A sighting or IMU factor counted twice (kept as a factor
+  // and in the prior) or dropped changes entries by O(1) there.
+  Scene scene(DiagonalPrior());
+  Window& w = scene.window;
+  // The batch first (marginalizing destroys the factors): states 0, 1 and points 0, 6 first,
+  // then the kept variables in the order WindowVariables will list them afterwards.
+  std::vector<Variable> batch_dense, kept;
+  for (const Variable& v : WindowVariables(w)) {
+    const bool leaves = v.values == w.states()[0]->pose || v.values == w.states()[0]->motion ||
+                        v.values == w.states()[1]->pose || v.values == w.states()[1]->motion ||
+                        v.values == w.landmarks().at(0)->inverse_depth ||
+                        v.values == w.landmarks().at(6)->inverse_depth;
+    (leaves ? batch_dense : kept).push_back(v);
+  }
+  const int leaving = static_cast<int>(batch_dense.size());
+  ASSERT_EQ(leaving, 4 + 2);
+  batch_dense.insert(batch_dense.end(), kept.begin(), kept.end());
+  NormalEquations batch, sequential;
+  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), batch_dense, {}, &batch));
+  const NormalEquations marginal = factors::SchurComplement(batch, leaving);
+
+  std::vector<int64_t> eliminated = scene.MarginalizeOldest(true);
+  EXPECT_TRUE(eliminated.empty());  // every point seen by state 0 is seen again later
+  eliminated = scene.MarginalizeOldest(true);
+  EXPECT_EQ(eliminated, (std::vector<int64_t>{0, 6}));
+  ASSERT_EQ(w.states().size(), 3u);
+  // What stays: no sighting of states 0 and 1; points 0, 6 gone; the prior reads landmarks.
+  EXPECT_EQ(w.landmarks().size(), 6u);
+  int prior_landmarks = 0;
+  for (const auto& [track, l] : w.landmarks()) {
+    for (const Sighting& s : l->sightings) EXPECT_GE(s.state_id, 2);
+    prior_landmarks += w.InPrior(*l);
+  }
+  EXPECT_EQ(prior_landmarks, 5);  // points 1, 2, 3, 4, 7: seen by 0 or 1, and by 2-4
+  EXPECT_FALSE(w.InPrior(*w.landmarks().at(5)));  // seen by 2-4 only
+
+  const std::vector<Variable> now = WindowVariables(w);
+  ASSERT_EQ(now.size(), kept.size());
+  for (size_t i = 0; i < now.size(); ++i) ASSERT_EQ(now[i].values, kept[i].values);
+  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), kept, {}, &sequential));
+  ASSERT_EQ(marginal.Dim(), sequential.Dim());
+  const Eigen::VectorXd d = factors::JacobiScaling(marginal.H);
+  const Eigen::MatrixXd dH = d.asDiagonal() * (sequential.H - marginal.H) * d.asDiagonal();
+  const Eigen::VectorXd db = d.asDiagonal() * (sequential.b - marginal.b);
+  EXPECT_LT(dH.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(db.cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, (d.asDiagonal() * marginal.b).norm()));
+  // Rules out a vacuous comparison: the prior carries most of what the kept states know.
+  EXPECT_GT((d.asDiagonal() * marginal.H * d.asDiagonal()).cwiseAbs().maxCoeff(), 0.5);
+}
+
+/// The tangent of the global motion x -> (Rz(a) R, Rz(a) T + t, Rz(a) V, b_g, b_a; points
+/// X_s -> Rz(a) X_s + t) at the linearization point x0 of `prior`, one column per generator
+/// (t_x, t_y, t_z, a), by central differences (error O(eps^2) ~ 1e-10).
+Eigen::MatrixXd NullSpace(const PriorFactor& prior, const Scene& scene) {
+  const int dim = static_cast<int>(prior.J().cols());
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(dim, 4);
+  const double eps = 1e-5;
+  const core::Pose& g_bc = scene.sensors.g_bc;
+  for (int g = 0; g < 4; ++g) {
+    const auto motion = [&](double e) {
+      const core::Mat3 Rz = core::Exp(Vec3(0, 0, g == 3 ? e : 0.0));
+      Vec3 t = Vec3::Zero();
+      if (g < 3) t(g) = e;
+      return std::pair<core::Mat3, Vec3>(Rz, t);
+    };
+    int offset = 0;
+    for (size_t k = 0; k < prior.variables().size(); ++k) {
+      const Variable& v = prior.variables()[k];
+      const std::vector<double>& x0 = prior.x0()[k];
+      std::vector<std::vector<double>> moved(2, x0);
+      for (int side = 0; side < 2; ++side) {
+        const auto [Rz, t] = motion(side == 0 ? eps : -eps);
+        double* y = moved[side].data();
+        if (v.is_pose) {
+          const core::Pose p = factors::GetPose(x0.data());
+          factors::SetPose(Rz * p.R, Rz * p.T + t, y);
+        } else if (v.size == factors::kMotionSize) {
+          Eigen::Map<Vec3> V_out(y);
+          V_out = Rz * Eigen::Map<const Vec3>(x0.data());
+        } else {
+          const Landmark* l = scene.LandmarkAt(v.values);
+          EXPECT_NE(l, nullptr);
+          const core::Pose g_sa = factors::GetPose(l->anchor_pose) * g_bc;
+          const Vec3 X_s = InverseDepthToPoint(Eigen::Map<const Vec3>(x0.data()), g_sa);
+          Eigen::Map<Vec3> l_out(y);
+          l_out = PointToInverseDepth(g_sa.Inverse() * (Rz * X_s + t));
+        }
+      }
+      for (int side = 0; side < 2; ++side) {
+        Eigen::VectorXd dx(v.TangentSize());
+        if (v.is_pose) {
+          factors::PoseManifold().Minus(moved[side].data(), x0.data(), dx.data());
+        } else {
+          for (int i = 0; i < v.size; ++i) dx(i) = moved[side][i] - x0[i];
+        }
+        N.block(offset, g, v.TangentSize(), 1) += (side == 0 ? 0.5 : -0.5) / eps * dx;
+      }
+      offset += v.TangentSize();
+    }
+  }
+  return N;
+}
+
+/// The largest information of the prior along a direction of span(N), relative to its largest
+/// eigenvalue, both in Jacobi-scaled coordinates (so position, rotation, velocity and inverse
+/// depth are comparable).
+double InformationAlong(const PriorFactor& prior, const Eigen::MatrixXd& N) {
+  const Eigen::MatrixXd H = prior.J().transpose() * prior.J();
+  const Eigen::VectorXd d = factors::JacobiScaling(H);
+  const Eigen::MatrixXd Hs = d.asDiagonal() * H * d.asDiagonal();
+  const Eigen::MatrixXd Ns = d.cwiseInverse().asDiagonal() * N;
+  // Orthonormal basis Q of span(Ns); the largest eigenvalue of Q^T Hs Q.
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Ns);
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(Ns.rows(), Ns.cols());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> along(Q.transpose() * Hs * Q);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> all(Hs);
+  return along.eigenvalues().maxCoeff() / all.eigenvalues().maxCoeff();
+}
+
+TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAndYaw) {
+  // The start prior has no information along global position and yaw (its information is
+  // projected off the null space N0 of state 0). Every factor is invariant under a global
+  // translation and a rotation about gravity, so its Jacobians at one point x annihilate N(x);
+  // state 0 is marginalized, then every value moves (as a solve would move it, ~1 cm / 10 mrad)
+  // and state 1 is marginalized. With first-estimate Jacobians every factor entering the
+  // second prior is linearized at the first prior's x0 for the variables in it, so the prior's
+  // information along N(x0) is zero up to rounding: the Schur complement subtracts terms of the
+  // IMU factors' size (~1e12) to leave the prior's (~1e4), so its relative error is ~1e-16 x 1e8
+  // = 1e-8 (3e-8 here); the bound is 1e-6 of the largest scaled eigenvalue. Linearized at the moved
+  // values instead, the pieces' null spaces disagree and it gains information along N: the test
+  // requires that to show (> 1e-5; 5e-5 here), so that it can tell the two apart.
+  Eigen::Matrix<double, 15, 15> H0 = DiagonalPrior();
+  {
+    Scene probe(H0);
+    const State& s0 = *probe.window.states().front();
+    // N0: the generators at state 0 (tangent: rotation, position, velocity, biases).
+    Eigen::Matrix<double, 15, 4> N0 = Eigen::Matrix<double, 15, 4>::Zero();
+    const core::Pose g = factors::GetPose(s0.pose);
+    const Vec3 V = Eigen::Map<const Vec3>(s0.motion);
+    for (int k = 0; k < 3; ++k) N0(3 + k, k) = 1.0;
+    N0.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
+    N0.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
+    N0.block<3, 1>(6, 3) = Vec3::UnitZ().cross(V);
+    const Eigen::Matrix<double, 15, 15> P =
+        Eigen::Matrix<double, 15, 15>::Identity() -
+        N0 * (N0.transpose() * N0).inverse() * N0.transpose();
+    H0 = P * H0 * P;
+  }
+  double gained[2];
+  for (const bool fej : {true, false}) {
+    Scene scene(H0);
+    scene.MarginalizeOldest(fej);
+    EXPECT_LT(InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene)),
+              1e-6);  // one linearization point so far, either way
+    int k = 0;
+    for (const auto& s : scene.window.states()) {
+      factors::PoseManifold().Plus(
+          std::vector<double>(s->pose, s->pose + 7).data(),
+          Eigen::Matrix<double, 6, 1>(0.01 * std::sin(k + 1.0), 0.01 * std::cos(k + 2.0),
+                                      0.01 * std::sin(3.0 * k), 0.01 * std::cos(k), 0.01, -0.01)
+              .data(),
+          s->pose);
+      s->motion[0] += 0.01 * std::sin(2.0 * k);
+      ++k;
+    }
+    for (const auto& [track, l] : scene.window.landmarks()) {
+      l->inverse_depth[0] += 2e-3 * std::sin(1.0 * track);
+      l->inverse_depth[2] *= 1.01;
+    }
+    scene.MarginalizeOldest(fej);
+    gained[fej ? 0 : 1] =
+        InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene));
+  }
+  EXPECT_LT(gained[0], 1e-6) << "with first estimates";
+  EXPECT_GT(gained[1], 1e-5) << "at the moved values";
+}
+
+}  // namespace
+}  // namespace viomc::estimators::swf
