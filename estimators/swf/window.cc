@@ -192,7 +192,10 @@ void Window::RemoveOldest(const std::vector<int64_t>* eliminated) {
   State& o = *states_.front();
   State& next = *states_[1];
   const std::vector<int64_t> removed = eliminated ? *eliminated : AnchoredIn(o.id);
-  SetPrior(nullptr);  // first: it may read the landmarks removed below
+  // With landmarks in the prior it may read the landmarks removed below, so it goes first;
+  // otherwise after them (the order of removals is the order of Ceres' residual blocks, which
+  // the default's bits depend on).
+  if (eliminated) SetPrior(nullptr);
   // Sightings in o of landmarks that stay are dropped (marginalized with o when eliminated is
   // given; otherwise not made by this smoother, whose landmarks are anchored in o or later).
   for (const auto& [track, uv] : o.sightings) {
@@ -201,6 +204,7 @@ void Window::RemoveOldest(const std::vector<int64_t>* eliminated) {
     RemoveSightingIn(it->second.get(), o.id);
   }
   for (int64_t track : removed) RemoveLandmark(track);
+  if (!eliminated) SetPrior(nullptr);
   RemoveResidual(next.imu_block);
   next.imu_block = nullptr;
   next.imu.reset();
