@@ -157,6 +157,22 @@ TEST(SwfWindow, ReanchoredLandmarksOutliveTheirAnchor) {
               reanchored.initialized);
 }
 
+TEST(SwfWindow, LandmarksInThePriorOutliveTheirAnchor) {
+  // With landmarks in the prior a tracked point stays one landmark while states leave (its
+  // anchor is a constant copy), so over the same frames fewer tracks are triangulated again than
+  // when landmarks leave with their anchor, and the window is never short of landmarks. (30
+  // landmarks, not 100: the prior's dense landmark block makes the smoother ~7x slower.)
+  SwfOptions options;
+  options.max_landmarks = 30;
+  const LandmarkCounts restarted = FeedShortTrial(options);
+  options.landmarks_in_prior = true;
+  const LandmarkCounts kept = FeedShortTrial(options);
+  EXPECT_LT(kept.initialized, restarted.initialized);
+  EXPECT_GE(kept.most_in_window, restarted.most_in_window);
+  std::printf("initialized: %d restarting, %d in the prior\n", restarted.initialized,
+              kept.initialized);
+}
+
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   EXPECT_NE(std::find(EstimatorNames().begin(), EstimatorNames().end(), "swf"),
             EstimatorNames().end());
@@ -174,6 +190,16 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   options.swf.loss = static_cast<Loss>(7);  // not an enumerator
   EXPECT_FALSE(options.IsValid(&why));
   EXPECT_EQ(why.rfind("swf.loss must be", 0), 0u) << why;
+  options = EstimatorOptions{};
+  options.swf.landmarks_in_prior = true;
+  options.swf.marginalize = false;  // the landmarks would have no prior to live in
+  try {
+    MakeEstimator("swf", SensorModel{}, options);
+    FAIL() << "landmarks-in-prior without marginalize accepted";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--swf.landmarks-in-prior needs marginalize", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(SwfCli, RunWritesTheEkfFilesAndTheSolverLog) {
