@@ -56,8 +56,7 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
   return true;
 }
 
-FixedAnchorReprojectionFactor::FixedAnchorReprojectionFactor(const core::Vec2& uv,
-                                                             double sigma_px,
+FixedAnchorReprojectionFactor::FixedAnchorReprojectionFactor(const core::Vec2& uv, double sigma_px,
                                                              const core::PinholeCamera* camera,
                                                              const core::Pose& g_bc,
                                                              const double* pose_a)

@@ -121,8 +121,8 @@ void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 
 void Swf::Impl::RemoveOldest() {
   if (options_.landmarks_in_prior) {
-    Marginalized m = MarginalizeOldestKeepingLandmarks(window_.get(),
-                                                       options_.first_estimate_jacobians);
+    Marginalized m =
+        MarginalizeOldestKeepingLandmarks(window_.get(), options_.first_estimate_jacobians);
     window_->RemoveOldest(&m.eliminated);
     window_->SetPrior(std::move(m.prior));
     return;

@@ -1,18 +1,16 @@
 /// The smoother's marginalization with landmarks in the prior (estimators/swf/marginalization.h):
 /// the prior it builds holds each piece of information once, and with first-estimate Jacobians
 /// none along global position and yaw.
-#include "estimators/swf/marginalization.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <functional>
 
 #include "core/so3.h"
 #include "estimators/factors/normal_equations.h"
 #include "estimators/factors/pose_manifold.h"
 #include "estimators/factors/schur_complement.h"
+#include "estimators/swf/marginalization.h"
 #include "estimators/swf/window.h"
 #include "estimators/triangulation.h"
 
@@ -284,9 +282,8 @@ TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAnd
     N0.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
     N0.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
     N0.block<3, 1>(6, 3) = Vec3::UnitZ().cross(V);
-    const Eigen::Matrix<double, 15, 15> P =
-        Eigen::Matrix<double, 15, 15>::Identity() -
-        N0 * (N0.transpose() * N0).inverse() * N0.transpose();
+    const Eigen::Matrix<double, 15, 15> P = Eigen::Matrix<double, 15, 15>::Identity() -
+                                            N0 * (N0.transpose() * N0).inverse() * N0.transpose();
     H0 = P * H0 * P;
   }
   double gained[2];

@@ -108,7 +108,6 @@ TEST(ReprojectionFactor, ResidualIsThePixelErrorOverSigma) {
   }
 }
 
-
 TEST(FixedAnchorReprojectionFactor, PassesTheGradientCheckerAndEqualsTheTwoPoseFactor) {
   // The fixed-anchor factor is ReprojectionFactor with pose_a held at a copy: its residual must
   // equal that factor's at the same blocks (same code path, so bit-equal), and its Jacobians,
