@@ -17,7 +17,10 @@ namespace {
 using core::Vec3;
 using testing::RandomVec3;
 
-TEST(ReprojectionFactor, BothFactorsPassTheGradientChecker) {
+TEST(ReprojectionFactor, EveryFactorPassesTheGradientChecker) {
+  // The fixed-anchor factor is ReprojectionFactor with pose_a held at a copy: its residual must
+  // equal that factor's at the same blocks (the same code, so bit-equal), and its Jacobians, over
+  // (pose_i, landmark), pass the checker at the same random poses.
   core::RandomStream rng(7);
   PoseManifold pose_manifold;
   const core::PinholeCamera camera;
@@ -33,13 +36,21 @@ TEST(ReprojectionFactor, BothFactorsPassTheGradientChecker) {
     d << RandomVec3(&rng, 0.1), RandomVec3(&rng, 0.3);
     pose_manifold.Plus(pose_a.data(), d.data(), pose_i);
     double landmark[3] = {0.3 * rng.Normal(), 0.3 * rng.Normal(), rng.Uniform(0.05, 0.5)};
-    const ReprojectionFactor factor(core::Vec2(320 + 50 * rng.Normal(), 240 + 50 * rng.Normal()),
-                                    0.7, &camera, g_bc);
+    const core::Vec2 uv(320 + 50 * rng.Normal(), 240 + 50 * rng.Normal());
+    const ReprojectionFactor factor(uv, 0.7, &camera, g_bc);
     double r[2];
     const double* params[3] = {pose_a.data(), pose_i, landmark};
     if (!factor.Evaluate(params, r, nullptr)) continue;  // behind camera i
     EXPECT_TRUE(GradientsAgree(factor, {&pose_manifold, &pose_manifold, nullptr},
                                {pose_a.data(), pose_i, landmark}, 1e-6))
+        << "trial " << trial;
+    const FixedAnchorReprojectionFactor fixed(uv, 0.7, &camera, g_bc, pose_a.data());
+    double r_fixed[2];
+    const double* fixed_params[2] = {pose_i, landmark};
+    ASSERT_TRUE(fixed.Evaluate(fixed_params, r_fixed, nullptr));
+    EXPECT_EQ(r[0], r_fixed[0]);
+    EXPECT_EQ(r[1], r_fixed[1]);
+    EXPECT_TRUE(GradientsAgree(fixed, {&pose_manifold, nullptr}, {pose_i, landmark}, 1e-6))
         << "trial " << trial;
     ++checked;
   }
@@ -106,41 +117,6 @@ TEST(ReprojectionFactor, ResidualIsThePixelErrorOverSigma) {
     EXPECT_NEAR(r[0], -delta.x() / sigma, 1e-12) << "sigma " << sigma;
     EXPECT_NEAR(r[1], -delta.y() / sigma, 1e-12) << "sigma " << sigma;
   }
-}
-
-TEST(FixedAnchorReprojectionFactor, PassesTheGradientCheckerAndEqualsTheTwoPoseFactor) {
-  // The fixed-anchor factor is ReprojectionFactor with pose_a held at a copy: its residual must
-  // equal that factor's at the same blocks (same code path, so bit-equal), and its Jacobians,
-  // now over (pose_i, landmark), must pass the checker at random poses (1e-6 as above).
-  core::RandomStream rng(11);
-  PoseManifold pose_manifold;
-  const core::PinholeCamera camera;
-  core::Pose g_bc;
-  g_bc.R = core::Exp(Vec3(-M_PI / 2, 0, 0)) * core::Exp(RandomVec3(&rng, 0.05));
-  g_bc.T = RandomVec3(&rng, 0.05);
-  int checked = 0;
-  for (int trial = 0; trial < 50 && checked < 10; ++trial) {
-    const auto pose_a = RandomPose(&rng);
-    double pose_i[7];
-    Eigen::Matrix<double, 6, 1> d;
-    d << RandomVec3(&rng, 0.1), RandomVec3(&rng, 0.3);
-    pose_manifold.Plus(pose_a.data(), d.data(), pose_i);
-    double landmark[3] = {0.3 * rng.Normal(), 0.3 * rng.Normal(), rng.Uniform(0.05, 0.5)};
-    const core::Vec2 uv(320 + 50 * rng.Normal(), 240 + 50 * rng.Normal());
-    const ReprojectionFactor two_pose(uv, 0.7, &camera, g_bc);
-    const FixedAnchorReprojectionFactor fixed(uv, 0.7, &camera, g_bc, pose_a.data());
-    double r[2], r_fixed[2];
-    const double* params[3] = {pose_a.data(), pose_i, landmark};
-    const double* fixed_params[2] = {pose_i, landmark};
-    if (!two_pose.Evaluate(params, r, nullptr)) continue;  // behind camera i
-    ASSERT_TRUE(fixed.Evaluate(fixed_params, r_fixed, nullptr));
-    EXPECT_EQ(r[0], r_fixed[0]);
-    EXPECT_EQ(r[1], r_fixed[1]);
-    EXPECT_TRUE(GradientsAgree(fixed, {&pose_manifold, nullptr}, {pose_i, landmark}, 1e-6))
-        << "trial " << trial;
-    ++checked;
-  }
-  EXPECT_EQ(checked, 10);
 }
 
 }  // namespace
