@@ -143,34 +143,31 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
               held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
 }
 
+/// A smoother whose landmarks outlive their anchor (`kept`) against one whose landmarks leave
+/// with it (`base`), over the same frames: fewer tracks have to be triangulated again, and the
+/// window is never short of landmarks because of it.
+void ExpectLandmarksOutliveTheirAnchor(const SwfOptions& base, const SwfOptions& kept) {
+  const LandmarkCounts restarted = FeedShortTrial(base);
+  const LandmarkCounts outlived = FeedShortTrial(kept);
+  EXPECT_LT(outlived.initialized, restarted.initialized);
+  EXPECT_GE(outlived.most_in_window, restarted.most_in_window);
+  std::printf("initialized: %d restarting, %d kept\n", restarted.initialized, outlived.initialized);
+}
+
 TEST(SwfWindow, ReanchoredLandmarksOutliveTheirAnchor) {
-  // Re-anchored, a tracked point stays one landmark while states leave: over the same frames
-  // fewer tracks have to be triangulated again, and the window is never short of landmarks
-  // because of it.
   SwfOptions options;
-  const LandmarkCounts restarted = FeedShortTrial(options);
   options.reanchor_landmarks = true;
-  const LandmarkCounts reanchored = FeedShortTrial(options);
-  EXPECT_LT(reanchored.initialized, restarted.initialized);
-  EXPECT_GE(reanchored.most_in_window, restarted.most_in_window);
-  std::printf("initialized: %d restarting, %d re-anchored\n", restarted.initialized,
-              reanchored.initialized);
+  ExpectLandmarksOutliveTheirAnchor(SwfOptions{}, options);
 }
 
 TEST(SwfWindow, LandmarksInThePriorOutliveTheirAnchor) {
-  // With landmarks in the prior a tracked point stays one landmark while states leave (its
-  // anchor is a constant copy), so over the same frames fewer tracks are triangulated again than
-  // when landmarks leave with their anchor, and the window is never short of landmarks. (30
-  // landmarks, not 100: the prior's dense landmark block makes the smoother ~7x slower.)
+  // Anchored in a constant copy, a landmark stays one variable while states leave. (30
+  // landmarks, not 100: the prior's dense landmark block makes the smoother ~8x slower.)
   SwfOptions options;
   options.max_landmarks = 30;
-  const LandmarkCounts restarted = FeedShortTrial(options);
-  options.landmarks_in_prior = true;
-  const LandmarkCounts kept = FeedShortTrial(options);
-  EXPECT_LT(kept.initialized, restarted.initialized);
-  EXPECT_GE(kept.most_in_window, restarted.most_in_window);
-  std::printf("initialized: %d restarting, %d in the prior\n", restarted.initialized,
-              kept.initialized);
+  SwfOptions kept = options;
+  kept.landmarks_in_prior = true;
+  ExpectLandmarksOutliveTheirAnchor(options, kept);
 }
 
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
