@@ -143,18 +143,31 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
               held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
 }
 
+/// A smoother whose landmarks outlive their anchor (`kept`) against one whose landmarks leave
+/// with it (`base`), over the same frames: fewer tracks have to be triangulated again, and the
+/// window is never short of landmarks because of it.
+void ExpectLandmarksOutliveTheirAnchor(const SwfOptions& base, const SwfOptions& kept) {
+  const LandmarkCounts restarted = FeedShortTrial(base);
+  const LandmarkCounts outlived = FeedShortTrial(kept);
+  EXPECT_LT(outlived.initialized, restarted.initialized);
+  EXPECT_GE(outlived.most_in_window, restarted.most_in_window);
+  std::printf("initialized: %d restarting, %d kept\n", restarted.initialized, outlived.initialized);
+}
+
 TEST(SwfWindow, ReanchoredLandmarksOutliveTheirAnchor) {
-  // Re-anchored, a tracked point stays one landmark while states leave: over the same frames
-  // fewer tracks have to be triangulated again, and the window is never short of landmarks
-  // because of it.
   SwfOptions options;
-  const LandmarkCounts restarted = FeedShortTrial(options);
   options.reanchor_landmarks = true;
-  const LandmarkCounts reanchored = FeedShortTrial(options);
-  EXPECT_LT(reanchored.initialized, restarted.initialized);
-  EXPECT_GE(reanchored.most_in_window, restarted.most_in_window);
-  std::printf("initialized: %d restarting, %d re-anchored\n", restarted.initialized,
-              reanchored.initialized);
+  ExpectLandmarksOutliveTheirAnchor(SwfOptions{}, options);
+}
+
+TEST(SwfWindow, LandmarksInThePriorOutliveTheirAnchor) {
+  // Anchored in a constant copy, a landmark stays one variable while states leave. (30
+  // landmarks, not 100: the prior's dense landmark block makes the smoother ~8x slower.)
+  SwfOptions options;
+  options.max_landmarks = 30;
+  SwfOptions kept = options;
+  kept.landmarks_in_prior = true;
+  ExpectLandmarksOutliveTheirAnchor(options, kept);
 }
 
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
@@ -174,6 +187,16 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   options.swf.loss = static_cast<Loss>(7);  // not an enumerator
   EXPECT_FALSE(options.IsValid(&why));
   EXPECT_EQ(why.rfind("swf.loss must be", 0), 0u) << why;
+  options = EstimatorOptions{};
+  options.swf.landmarks_in_prior = true;
+  options.swf.marginalize = false;  // the landmarks would have no prior to live in
+  try {
+    MakeEstimator("swf", SensorModel{}, options);
+    FAIL() << "landmarks-in-prior without marginalize accepted";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--swf.landmarks-in-prior needs marginalize", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(SwfCli, RunWritesTheEkfFilesAndTheSolverLog) {

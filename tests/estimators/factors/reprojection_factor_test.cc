@@ -1,4 +1,4 @@
-/// The reprojection factors: ceres::GradientChecker on both, and the scaled residual against
+/// The reprojection factors: ceres::GradientChecker on all three, and the scaled residual against
 /// projecting the world point.
 #include "estimators/factors/reprojection_factor.h"
 
@@ -17,7 +17,10 @@ namespace {
 using core::Vec3;
 using testing::RandomVec3;
 
-TEST(ReprojectionFactor, BothFactorsPassTheGradientChecker) {
+TEST(ReprojectionFactor, EveryFactorPassesTheGradientChecker) {
+  // The fixed-anchor factor is ReprojectionFactor with pose_a held at a copy: its residual must
+  // equal that factor's at the same blocks (the same code, so bit-equal), and its Jacobians, over
+  // (pose_i, landmark), pass the checker at the same random poses.
   core::RandomStream rng(7);
   PoseManifold pose_manifold;
   const core::PinholeCamera camera;
@@ -33,13 +36,21 @@ TEST(ReprojectionFactor, BothFactorsPassTheGradientChecker) {
     d << RandomVec3(&rng, 0.1), RandomVec3(&rng, 0.3);
     pose_manifold.Plus(pose_a.data(), d.data(), pose_i);
     double landmark[3] = {0.3 * rng.Normal(), 0.3 * rng.Normal(), rng.Uniform(0.05, 0.5)};
-    const ReprojectionFactor factor(core::Vec2(320 + 50 * rng.Normal(), 240 + 50 * rng.Normal()),
-                                    0.7, &camera, g_bc);
+    const core::Vec2 uv(320 + 50 * rng.Normal(), 240 + 50 * rng.Normal());
+    const ReprojectionFactor factor(uv, 0.7, &camera, g_bc);
     double r[2];
     const double* params[3] = {pose_a.data(), pose_i, landmark};
     if (!factor.Evaluate(params, r, nullptr)) continue;  // behind camera i
     EXPECT_TRUE(GradientsAgree(factor, {&pose_manifold, &pose_manifold, nullptr},
                                {pose_a.data(), pose_i, landmark}, 1e-6))
+        << "trial " << trial;
+    const FixedAnchorReprojectionFactor fixed(uv, 0.7, &camera, g_bc, pose_a.data());
+    double r_fixed[2];
+    const double* fixed_params[2] = {pose_i, landmark};
+    ASSERT_TRUE(fixed.Evaluate(fixed_params, r_fixed, nullptr));
+    EXPECT_EQ(r[0], r_fixed[0]);
+    EXPECT_EQ(r[1], r_fixed[1]);
+    EXPECT_TRUE(GradientsAgree(fixed, {&pose_manifold, nullptr}, {pose_i, landmark}, 1e-6))
         << "trial " << trial;
     ++checked;
   }
