@@ -1,6 +1,7 @@
 add_library(viomc_core
   allocator.cc
   camera.cc
+  folders.cc
   imu_integration.cc
   imu_noise.cc
   option_table.cc

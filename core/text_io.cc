@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,10 @@ void AppendNumber(std::string* out, long long value) {
   char buffer[24];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   out->append(buffer, result.ptr);
+}
+
+void AppendResult(std::string* out, double value) {
+  if (std::isfinite(value)) AppendNumber(out, value);
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
@@ -89,7 +94,7 @@ double ParseFinite(std::string_view text, const std::string& where, const char* 
   const auto result = std::from_chars(t.data(), t.data() + t.size(), value);
   if (t.empty() || result.ec != std::errc() || result.ptr != t.data() + t.size() ||
       !std::isfinite(value)) {
-    throw InvalidInput(where + ": " + what + " '" + std::string(t) + "' is not a finite number");
+    throw InvalidInput(where + ": " + what + " '" + Excerpt(t) + "' is not a finite number");
   }
   return value;
 }
@@ -99,9 +104,36 @@ long long ParseInteger(std::string_view text, const std::string& where, const ch
   long long value = 0;
   const auto result = std::from_chars(t.data(), t.data() + t.size(), value);
   if (t.empty() || result.ec != std::errc() || result.ptr != t.data() + t.size()) {
-    throw InvalidInput(where + ": " + what + " '" + std::string(t) + "' is not an integer");
+    throw InvalidInput(where + ": " + what + " '" + Excerpt(t) + "' is not an integer");
   }
   return value;
+}
+
+std::string Excerpt(std::string_view text, size_t max_chars) {
+  std::string out(text.substr(0, max_chars));
+  for (char& c : out) {
+    if (std::iscntrl(static_cast<unsigned char>(c))) c = '?';
+  }
+  if (text.size() > max_chars) out += "... (" + std::to_string(text.size()) + " characters)";
+  return out;
+}
+
+bool IsSafeName(std::string_view name) {
+  auto alnum = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+  };
+  if (name.empty() || name.size() > 64 || !alnum(name[0])) return false;
+  for (const char c : name) {
+    if (!alnum(c) && c != '.' && c != '_' && c != '-') return false;
+  }
+  return true;
+}
+
+void CheckSafeName(std::string_view name, const std::string& where, const char* what) {
+  if (IsSafeName(name)) return;
+  throw InvalidInput(where + ": " + what + " '" + Excerpt(name) +
+                     "' is not a valid name (1 to 64 letters, digits, '.', '_' or '-', starting "
+                     "with a letter or digit)");
 }
 
 }  // namespace viomc::core

@@ -13,6 +13,9 @@ namespace viomc::core {
 void AppendNumber(std::string* out, double value);
 /// Appends an integer.
 void AppendNumber(std::string* out, long long value);
+/// Appends a result: `value` as AppendNumber writes it when finite, nothing otherwise, so an
+/// undefined result is an empty CSV field and never "nan" or "inf" (docs/design.md section 2.7).
+void AppendResult(std::string* out, double value);
 
 /// Writes `content` to `path` atomically: a temporary file beside it, then rename. Throws
 /// IoError naming the path on failure.
@@ -29,5 +32,16 @@ double ParseFinite(std::string_view text, const std::string& where, const char* 
 
 /// Parses a signed 64-bit integer; throws InvalidInput("WHERE: WHAT 'text' is not an integer").
 long long ParseInteger(std::string_view text, const std::string& where, const char* what);
+
+/// `text` as a message may quote it: at most `max_chars` characters (then "... (N characters)"),
+/// line breaks and other control characters shown as '?', so a message stays one short line.
+std::string Excerpt(std::string_view text, size_t max_chars = 60);
+
+/// True when `name` may become part of a file name or a CSV field: 1 to 64 characters of
+/// letters, digits, '.', '_' and '-', starting with a letter or a digit (so never "..", "/", ",").
+bool IsSafeName(std::string_view name);
+
+/// Throws InvalidInput("WHERE: WHAT 'name' is not a valid name (...)") unless IsSafeName(name).
+void CheckSafeName(std::string_view name, const std::string& where, const char* what);
 
 }  // namespace viomc::core

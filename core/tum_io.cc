@@ -8,6 +8,12 @@
 #include "core/text_io.h"
 
 namespace viomc::core {
+namespace {
+
+/// The largest position coordinate a TUM file may hold, m.
+constexpr double kMaxCoordinateM = 1e9;
+
+}  // namespace
 
 std::string FormatTum(const std::vector<StampedPose>& poses) {
   std::string out;
@@ -48,6 +54,13 @@ std::vector<StampedPose> ParseTum(const std::string& text, const std::string& na
     static const char* const kColumns[8] = {"t", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
     double v[8];
     for (int i = 0; i < 8; ++i) v[i] = ParseFinite(fields[i], where, kColumns[i]);
+    // Metrics square and sum positions: a coordinate this large would overflow them to inf.
+    for (int i = 1; i < 4; ++i) {
+      if (std::abs(v[i]) > kMaxCoordinateM) {
+        throw InvalidInput(where + ": " + kColumns[i] + " '" + Excerpt(fields[i]) +
+                           "' is beyond 1e9 m");
+      }
+    }
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     const double norm = q.norm();
     if (!(norm > 1e-12) || !std::isfinite(norm)) {

@@ -20,8 +20,8 @@ std::string FormatTum(const std::vector<StampedPose>& poses);
 /// Parses TUM text: one pose per line as 8 numbers separated by any white space; empty lines and
 /// lines whose first non-blank character is '#' are skipped, and so is a leading UTF-8 BOM. The
 /// quaternion is normalized (as evo does). Throws InvalidInput("NAME:LINE: why") for a wrong column
-/// count, a field that is not a finite number, a zero quaternion, or a time stamp smaller than the
-/// previous one (equal stamps are accepted). `name` is used in the messages only.
+/// count, a field that is not a finite number, a position coordinate beyond 1e9 m, a zero
+/// quaternion, or a time stamp smaller than the previous one (equal stamps are accepted). `name` is used in the messages only.
 std::vector<StampedPose> ParseTum(const std::string& text, const std::string& name);
 
 /// Reads a TUM file: ReadFile (InvalidInput "PATH: cannot read") then ParseTum.

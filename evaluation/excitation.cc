@@ -182,6 +182,14 @@ ExcitationSignals SignalsFromGroundTruth(const std::vector<core::NavState>& trut
   s.dt_s = core::ToSeconds(truth[1].t_ns - truth[0].t_ns);
   std::vector<Vec3> alpha;
   for (size_t k = 0; k + 1 < truth.size(); ++k) {
+    // The finite differences below assume one constant rate: stamps must step uniformly.
+    if (truth[k + 1].t_ns - truth[k].t_ns != truth[1].t_ns - truth[0].t_ns ||
+        truth[k + 1].t_ns <= truth[k].t_ns) {
+      throw core::InvalidInput("ground-truth stamps " + std::to_string(k) + " and " +
+                               std::to_string(k + 1) +
+                               " are not one constant step apart as the first two are (" +
+                               std::to_string(truth[1].t_ns - truth[0].t_ns) + " ns)");
+    }
     const double dt = core::ToSeconds(truth[k + 1].t_ns - truth[k].t_ns);
     s.angular_velocity.push_back(core::Log(truth[k + 1].R_sb * truth[k].R_sb.transpose()) / dt);
     alpha.push_back((truth[k + 1].V_sb - truth[k].V_sb) / dt);
@@ -194,8 +202,8 @@ ExcitationSignals SignalsFromGroundTruth(const std::vector<core::NavState>& trut
 
 ExcitationReport AnalyzeExcitation(const ExcitationSignals& signals, double window_s,
                                    double hop_s) {
-  if (!(window_s > 0.0 && hop_s > 0.0)) {
-    throw core::InvalidInput("--window and --hop must be > 0");
+  if (!(window_s > 0.0 && hop_s > 0.0 && window_s <= 1e6 && hop_s <= 1e6)) {
+    throw core::InvalidInput("--window and --hop must be in (0, 1e6] s");
   }
   ExcitationReport report;
   report.window_s = window_s;

@@ -114,11 +114,15 @@ bool ParseDeltaUnit(std::string_view name, DeltaUnit* unit) {
 
 bool RpeOptions::IsValid(std::string* why) const {
   if (!core::CheckPositive("delta", delta, why)) return false;
-  if (unit == DeltaUnit::kFrames && delta != std::floor(delta)) {
-    if (why)
-      *why = "delta must be an integer number of frames (got " + core::FormatNumber(delta) + ")";
+  if (unit == DeltaUnit::kFrames && (delta != std::floor(delta) || delta > 1e9)) {
+    if (why) {
+      *why = "delta must be an integer number of frames in [1, 1e9] (got " +
+             core::FormatNumber(delta) + ")";
+    }
     return false;
   }
+  // Seconds and metres far beyond any trajectory only make the pair search meaningless.
+  if (!core::CheckRange("delta", delta, 0.0, 1e12, why)) return false;
   if (!(relative_tolerance >= 0.0 && relative_tolerance < 1.0)) {
     if (why)
       *why = "relative_tolerance must be in [0, 1) (got " + core::FormatNumber(relative_tolerance) +

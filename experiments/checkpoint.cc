@@ -1,10 +1,14 @@
 #include "experiments/checkpoint.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
+#include <string_view>
 
 #include "core/errors.h"
+#include "core/random.h"
 #include "core/text_io.h"
 
 namespace viomc::experiments {
@@ -12,7 +16,16 @@ namespace {
 
 namespace fs = std::filesystem;
 using core::InvalidInput;
-constexpr const char* kStateMagic = "viomc-setting-state 1";
+constexpr const char* kStateMagic = "viomc-setting-state 2";
+/// Version 1 (before the checksum) is still read.
+constexpr const char* kStateMagicV1 = "viomc-setting-state 1";
+
+/// The checksum of a checkpoint's text before its last line: FNV-1a 64, 16 hex digits.
+std::string Checksum(std::string_view body) {
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(core::Fnv1a64(body)));
+  return hex;
+}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -28,6 +41,15 @@ std::string Field(const std::string& line, const std::string& key, const std::st
     throw InvalidInput(where + ": expected '" + key + "', found '" + line.substr(0, 40) + "'");
   }
   return line.size() > key.size() ? line.substr(key.size() + 1) : std::string();
+}
+
+/// A trial number, in [0, 1000000) like --trials.
+int TrialNumber(std::string_view text, const std::string& where) {
+  const long long t = core::ParseInteger(text, where, "trial");
+  if (t < 0 || t >= 1000000) {
+    throw InvalidInput(where + ": trial " + std::to_string(t) + " is not in [0, 999999]");
+  }
+  return static_cast<int>(t);
 }
 
 /// A checkpoint's row: estimator, trial, the metric fields, wall time.
@@ -48,10 +70,32 @@ TrialRow ParseRowStateLine(const std::string& line, const std::string& where) {
   }
   TrialRow r;
   r.estimator = std::string(f[0]);
-  r.trial = static_cast<int>(core::ParseInteger(f[1], where, "trial"));
+  r.trial = TrialNumber(f[1], where);
   ParseMetricFields(f, 2, where, &r.metrics);
   r.metrics.wall_time_s = ParseMetricNumber(f.back(), where);
   return r;
+}
+
+/// Every trial done has exactly one row per estimator, and every row belongs to a trial done.
+void CheckRowsMatchTrials(const SettingResults& r, const std::string& where) {
+  std::set<std::pair<std::string, int>> seen;
+  for (const TrialRow& row : r.rows) {
+    EstimatorPosition(r.estimators, row.estimator, where);
+    if (!r.trials_done.count(row.trial)) {
+      throw InvalidInput(where + ": a row of trial " + std::to_string(row.trial) +
+                         ", which is not in the trials line");
+    }
+    if (!seen.emplace(row.estimator, row.trial).second) {
+      throw InvalidInput(where + ": two rows of " + row.estimator + " trial " +
+                         std::to_string(row.trial));
+    }
+  }
+  if (seen.size() != r.trials_done.size() * r.estimators.size()) {
+    throw InvalidInput(where + ": " + std::to_string(r.trials_done.size()) + " trials of " +
+                       std::to_string(r.estimators.size()) + " estimators need " +
+                       std::to_string(r.trials_done.size() * r.estimators.size()) +
+                       " rows, found " + std::to_string(seen.size()));
+  }
 }
 
 }  // namespace
@@ -99,7 +143,7 @@ std::string SerializeSettingResults(const SettingResults& results) {
     out += "sums " + results.estimators[e] + " " + std::to_string(s.frames.size()) + "\n";
     for (const FrameSums& f : s.frames) out += FrameSumsText(f) + "\n";
   }
-  return out + "end\n";
+  return out + "end " + Checksum(out) + "\n";
 }
 
 SettingResults ParseSettingResults(const std::string& text, const std::string& where) {
@@ -109,16 +153,38 @@ SettingResults ParseSettingResults(const std::string& text, const std::string& w
     if (i >= lines.size()) throw InvalidInput(where + ": truncated");
     return lines[i++];
   };
-  if (next() != kStateMagic) throw InvalidInput(where + ": not a viomc setting checkpoint");
+  const std::string& magic = next();
+  const bool v1 = magic == kStateMagicV1;
+  if (magic != kStateMagic && !v1) {
+    throw InvalidInput(where + ": not a viomc setting checkpoint");
+  }
+  std::string end_line = "end";
+  if (!v1) {
+    // The last line is "end CHECKSUM" over everything before it: an edit or a cut that still
+    // parses is caught here.
+    const size_t last = text.size() > 1 ? text.rfind('\n', text.size() - 2) : std::string::npos;
+    const std::string_view body = std::string_view(text).substr(0, last + 1);
+    end_line = "end " + Checksum(body);
+    if (last == std::string::npos || text.back() != '\n' ||
+        text.compare(last + 1, std::string::npos, end_line + "\n") != 0) {
+      throw InvalidInput(where +
+                         ": checksum mismatch: the file was changed or cut after viomc wrote it "
+                         "(remove it to run that setting's trials again)");
+    }
+  }
   SettingResults r;
-  r.setting_index =
-      static_cast<int>(core::ParseInteger(Field(next(), "setting", where), where, "setting"));
+  const long long setting = core::ParseInteger(Field(next(), "setting", where), where, "setting");
+  if (setting < 0 || setting > 1000000) throw InvalidInput(where + ": setting out of range");
+  r.setting_index = static_cast<int>(setting);
   // The split fields view these strings, so they must outlive the loops.
   const std::string estimators_line = Field(next(), "estimators", where);
-  for (auto name : core::SplitFields(estimators_line, ',')) r.estimators.emplace_back(name);
+  for (auto name : core::SplitFields(estimators_line, ',')) {
+    core::CheckSafeName(name, where, "estimator");
+    r.estimators.emplace_back(name);
+  }
   const std::string trials_line = Field(next(), "trials", where);
   for (auto t : core::SplitFields(trials_line, 0)) {
-    r.trials_done.insert(static_cast<int>(core::ParseInteger(t, where, "trial")));
+    r.trials_done.insert(TrialNumber(t, where));
   }
   const long long rows = core::ParseInteger(Field(next(), "rows", where), where, "rows");
   for (long long k = 0; k < rows; ++k) r.rows.push_back(ParseRowStateLine(next(), where));
@@ -131,7 +197,9 @@ SettingResults ParseSettingResults(const std::string& text, const std::string& w
     for (long long k = 0; k < frames; ++k) s.frames.push_back(ParseFrameSums(next(), where));
     r.sums.push_back(std::move(s));
   }
-  if (next() != "end") throw InvalidInput(where + ": missing end");
+  if (next() != end_line) throw InvalidInput(where + ": missing end");
+  if (i != lines.size()) throw InvalidInput(where + ": text after end");
+  CheckRowsMatchTrials(r, where);
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/folders.h"
 #include "core/text_io.h"
 #include "experiments/sweep_folder.h"
 
@@ -23,11 +24,13 @@ std::string MergeResult::BriefReport() const {
 MergeResult MergeShards(const std::string& out_dir, const std::vector<std::string>& shard_dirs) {
   if (shard_dirs.empty()) throw InvalidInput("merge: give the shard folders to merge");
   std::vector<Manifest> manifests;
+  std::vector<core::FolderLock> locks;  // no sweep may write a shard while it is merged
   for (const std::string& d : shard_dirs) {
     std::error_code ec;
     if (!fs::exists(ManifestPath(d), ec)) {
       throw InvalidInput(d + ": not a sweep folder (no manifest.json)");
     }
+    locks.push_back(LockSweepFolder(d, "shards", true));
     manifests.push_back(Manifest::FromJson(core::ReadFile(ManifestPath(d)), ManifestPath(d)));
   }
   const Manifest& first = manifests[0];
@@ -39,6 +42,14 @@ MergeResult MergeShards(const std::string& out_dir, const std::vector<std::strin
     if (!diff.empty()) {
       throw InvalidInput(shard_dirs[i] + ": another configuration than " + shard_dirs[0] + ": " +
                          diff);
+    }
+    if (manifests[i].program_version != first.program_version ||
+        manifests[i].git_commit != first.git_commit) {
+      // Byte identity with one run holds only for the same code: refuse rather than pick one.
+      throw InvalidInput(shard_dirs[i] + ": written by viomc " + manifests[i].program_version +
+                         " (commit " + manifests[i].git_commit + "), " + shard_dirs[0] + " by " +
+                         first.program_version + " (commit " + first.git_commit +
+                         "); run every shard with one program");
     }
     if (manifests[i].num_shards != n) {
       throw InvalidInput(shard_dirs[i] + ": is one of " + std::to_string(manifests[i].num_shards) +
@@ -83,7 +94,14 @@ MergeResult MergeShards(const std::string& out_dir, const std::vector<std::strin
   Manifest merged = first;
   merged.shard = 0;
   merged.num_shards = 1;
-  CreateSweepFolder(out_dir, merged.ToJson(), "out");
+  const std::string created_parents = core::CreateParents(core::NormalFolderPath(out_dir));
+  core::FolderLock out_lock;
+  try {
+    out_lock = CreateSweepFolder(out_dir, merged.ToJson(), "out");
+  } catch (...) {
+    core::RemoveCreatedParents(core::NormalFolderPath(out_dir), created_parents);
+    throw;
+  }
   MergeResult result;
   result.shards = n;
   try {
@@ -109,6 +127,7 @@ MergeResult MergeShards(const std::string& out_dir, const std::vector<std::strin
   } catch (...) {
     std::error_code ec;
     fs::remove_all(out_dir, ec);  // created above by this merge: leave nothing partial
+    core::RemoveCreatedParents(core::NormalFolderPath(out_dir), created_parents);
     throw;
   }
   return result;

@@ -17,9 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/// A result field: empty when not finite (core::AppendResult).
 std::string Num(double v) {
   std::string s;
-  core::AppendNumber(&s, v);
+  core::AppendResult(&s, v);
   return s;
 }
 
@@ -40,7 +41,7 @@ void AppendDistribution(std::string* out, std::vector<double> values) {
   core::AppendNumber(out, static_cast<long long>(values.size()));
   for (double v : fields) {
     *out += ',';
-    core::AppendNumber(out, v);
+    core::AppendResult(out, v);
   }
 }
 
@@ -276,7 +277,7 @@ std::vector<EstimatorTiming> AppendTimingMedians(const std::string& dir, const M
     rows += "all,all," + t.estimator + ",median";
     for (double v : {t.median_trial_s, t.median_frames, t.median_frame_ms}) {
       rows += ',';
-      core::AppendNumber(&rows, v);
+      core::AppendResult(&rows, v);
     }
     rows += '\n';
   }

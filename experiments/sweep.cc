@@ -158,10 +158,13 @@ class Progress {
     std::fflush(stderr);
   }
 
-  /// Ends the bar's line.
+  /// Ends the bar's line (also when the sweep is left by an error, so that its message starts a
+  /// line of its own).
   void Finish() {
     if (drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
   }
+  ~Progress() { Finish(); }
 
  private:
   std::string RateAndEta(int done_now) const {
@@ -474,7 +477,7 @@ SweepResult RunSweep(const std::string& out_dir, const SweepOptions& options) {
   if (out_dir.empty()) throw InvalidInput("--out: is required");
   const auto start = Clock::now();
   const Plan plan = MakePlan(options);
-  OpenSweepFolder(out_dir, plan.manifest, options.resume);
+  const core::FolderLock lock = OpenSweepFolder(out_dir, plan.manifest, options.resume);
 
   const int num_settings = static_cast<int>(plan.preset.settings.size());
   const auto units = ShardUnits(num_settings, plan.trials, options.shard, options.num_shards);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
@@ -45,38 +46,71 @@ bool EmptyOrMissing(const std::string& dir) {
   return !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
 }
 
-/// Creates `dir` holding only manifest.json, atomically (a staging sibling renamed into place).
-void CreateSweepFolder(const std::string& dir, const std::string& manifest_json,
-                       const std::string& option) {
+std::string SweepLockPath(const std::string& dir) { return dir + "/.lock"; }
+
+core::FolderLock LockSweepFolder(const std::string& dir, const std::string& option, bool shared) {
+  core::FolderLock lock;
   std::error_code ec;
-  const fs::path target = fs::absolute(fs::path(dir), ec).lexically_normal();
-  fs::create_directories(target.parent_path(), ec);
-  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".partial-" +
-                                                   std::to_string(static_cast<long>(getpid())));
+  // Every writer creates the lock file first, so a reader finding none has nothing to wait for
+  // (and must not write into a folder it only reads).
+  if (shared && !fs::exists(SweepLockPath(dir), ec)) return lock;
+  switch (lock.Lock(SweepLockPath(dir), shared)) {
+    case core::FolderLock::Result::kLocked:
+      break;
+    case core::FolderLock::Result::kHeld:
+      throw InvalidInput("--" + option + ": '" + dir +
+                         "' is in use by another viomc process (it holds " + SweepLockPath(dir) +
+                         "); wait for it to end");
+    case core::FolderLock::Result::kUnsupported:
+      static std::atomic<bool> warned{false};
+      if (!warned.exchange(true)) {
+        std::fprintf(stderr,
+                     "viomc: warning: cannot lock %s; make sure no other process writes this "
+                     "sweep folder meanwhile\n",
+                     SweepLockPath(dir).c_str());
+      }
+      break;
+  }
+  return lock;
+}
+
+core::FolderLock CreateSweepFolder(const std::string& dir, const std::string& manifest_json,
+                                   const std::string& option) {
+  std::error_code ec;
+  const std::string target = core::NormalFolderPath(dir);
+  if (target.empty()) throw InvalidInput("--" + option + ": '" + dir + "' names no folder");
+  const std::string created_parents = core::CreateParents(target);
+  core::RemoveStaleStaging(target);
+  const fs::path staging = core::StagingPath(target);
   fs::remove_all(staging, ec);
   fs::create_directory(staging, ec);
   if (ec || access(staging.c_str(), W_OK) != 0) {
+    core::RemoveCreatedParents(target, created_parents);
     throw InvalidInput("--" + option + ": cannot create '" + staging.string() + "'");
   }
+  core::FolderLock staging_lock;
+  staging_lock.Lock(staging.string());  // tells RemoveStaleStaging of others it is in use
   try {
+    core::FolderLock lock = LockSweepFolder(staging.string(), option, false);
     fs::create_directory(staging / "state");
     core::WriteFileAtomic(ManifestPath(staging.string()), manifest_json);
     if (fs::exists(target, ec)) fs::remove(target, ec);  // empty, checked by the caller
-    fs::rename(staging, target);
+    fs::rename(staging, target);                         // the lock moves with its file
+    return lock;
   } catch (const std::exception& e) {
     fs::remove_all(staging, ec);
-    throw core::IoError("cannot create '" + target.string() + "': " + e.what());
+    core::RemoveCreatedParents(target, created_parents);
+    throw core::IoError("cannot create '" + target + "': " + e.what());
   }
 }
 
-void OpenSweepFolder(const std::string& dir, const Manifest& manifest, bool resume) {
+core::FolderLock OpenSweepFolder(const std::string& dir, const Manifest& manifest, bool resume) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw InvalidInput("--out: '" + dir + "' exists and is not a folder");
   }
-  if (EmptyOrMissing(dir)) {
-    CreateSweepFolder(dir, manifest.ToJson(), "out");
-  } else if (!resume) {
+  if (EmptyOrMissing(dir)) return CreateSweepFolder(dir, manifest.ToJson(), "out");
+  if (!resume) {
     if (fs::exists(ManifestPath(dir), ec)) {
       throw InvalidInput("--out: '" + dir + "' holds another sweep (add --resume to continue it)");
     }
@@ -85,6 +119,7 @@ void OpenSweepFolder(const std::string& dir, const Manifest& manifest, bool resu
     if (!fs::exists(ManifestPath(dir), ec)) {
       throw InvalidInput("--resume: '" + dir + "' is not a sweep folder (no manifest.json)");
     }
+    core::FolderLock lock = LockSweepFolder(dir, "resume", false);
     const Manifest there = Manifest::FromJson(core::ReadFile(ManifestPath(dir)), ManifestPath(dir));
     std::string diff = ConfigurationDifference(there.configuration, manifest.configuration);
     if (diff.empty() &&
@@ -106,7 +141,9 @@ void OpenSweepFolder(const std::string& dir, const Manifest& manifest, bool resu
                    manifest.program_version.c_str(), manifest.git_commit.c_str());
     }
     RemoveStaleTemporaries(dir);
+    core::RemoveStaleStaging(core::NormalFolderPath(dir));
     fs::create_directories(dir + "/state", ec);
+    return lock;
   }
 }
 

@@ -102,7 +102,7 @@ void MetricColumn::AppendText(const TrialMetrics& m, std::string* out) const {
   if (IsInteger()) {
     core::AppendNumber(out, m.*integer);
   } else {
-    core::AppendNumber(out, m.*real);
+    core::AppendResult(out, m.*real);
   }
 }
 
@@ -152,7 +152,13 @@ std::string TrialMetrics::BriefReport() const {
   std::ostringstream out;
   out.precision(4);
   for (const MetricColumn& c : TrialMetricColumns()) {
-    out << c.brief << ": " << c.Value(*this) << (*c.unit ? " " : "") << c.unit << "\n";
+    const double v = c.Value(*this);
+    out << c.brief << ": ";
+    if (std::isfinite(v)) {
+      out << v << (*c.unit ? " " : "") << c.unit << "\n";
+    } else {
+      out << "-\n";  // undefined (too few frames, or diverged)
+    }
   }
   out << "wall time " << wall_time_s << " s (" << WallTimePerFrameMs() << " ms per frame)"
       << (diverged ? ", DIVERGED: " + diverged_reason : std::string()) << "\n";
@@ -189,13 +195,14 @@ void ParseMetricFields(const std::vector<std::string_view>& fields, size_t first
 }
 
 double ParseMetricNumber(std::string_view text, const std::string& where) {
+  if (text.empty()) return kNaN;  // an undefined result (core::AppendResult)
   double v = 0;
   const char* begin = text.data();
   const char* end = begin + text.size();
   if (!text.empty() && text[0] == '-' && text.size() > 1 && text[1] == 'n') ++begin;  // "-nan"
   const auto r = std::from_chars(begin, end, v);
   if (text.empty() || r.ec != std::errc() || r.ptr != end) {
-    throw core::InvalidInput(where + ": '" + std::string(text) + "' is not a number");
+    throw core::InvalidInput(where + ": '" + core::Excerpt(text) + "' is not a number");
   }
   return v;
 }

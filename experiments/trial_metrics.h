@@ -76,7 +76,8 @@ struct MetricColumn {
   bool IsInteger() const { return integer != nullptr; }
   /// The value (an integer one exactly, below 2^53).
   double Value(const TrialMetrics& m) const;
-  /// Appends the value as trials.csv and checkpoints write it (core::AppendNumber).
+  /// Appends the value as trials.csv and checkpoints write it (core::AppendResult: a non-finite
+  /// value is an empty field).
   void AppendText(const TrialMetrics& m, std::string* out) const;
   /// Sets the field from such text; throws core::InvalidInput naming `where`.
   void ParseText(std::string_view text, const std::string& where, TrialMetrics* m) const;
@@ -95,8 +96,8 @@ size_t MetricFieldCount();
 /// Parses MetricFieldCount() fields from fields[first]; throws core::InvalidInput naming `where`.
 void ParseMetricFields(const std::vector<std::string_view>& fields, size_t first,
                        const std::string& where, TrialMetrics* m);
-/// A double as core::AppendNumber writes it ("nan" and "inf" included); throws
-/// core::InvalidInput naming `where`.
+/// A double as core::AppendResult writes it ("" is NaN; "nan" and "inf", which older versions
+/// wrote, are read too); throws core::InvalidInput naming `where`.
 double ParseMetricNumber(std::string_view text, const std::string& where);
 
 }  // namespace viomc::experiments

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/folders.h"
 #include "core/option_table.h"
 
 namespace viomc::experiments {
@@ -68,7 +69,8 @@ void Require(bool ok, const std::string& option, const std::string& why);
 /// Creates the output folder DIR of a command atomically: the command writes into the returned
 /// staging folder (a sibling of DIR), and Commit() renames it to DIR. Refuses (InvalidInput naming
 /// `option`) when DIR exists and is not empty, or its parent cannot be written. The destructor
-/// removes the staging folder unless committed, so a failed command leaves nothing behind.
+/// removes the staging folder and the parents it created unless committed, so a failed command
+/// leaves nothing behind; staging folders that killed processes left for DIR are removed first.
 class OutputFolder {
  public:
   OutputFolder(const std::string& dir, const std::string& option);
@@ -82,7 +84,8 @@ class OutputFolder {
   void Commit();
 
  private:
-  std::string dir_, staging_;
+  std::string dir_, staging_, created_parents_;
+  core::FolderLock staging_lock_;
   bool committed_ = false;
 };
 

@@ -1,6 +1,7 @@
 /// `viomc excitation`: the minimum excitation of any scenario folder's ground truth.
 #include <iostream>
 
+#include "core/validation.h"
 #include "evaluation/excitation.h"
 #include "experiments/cli/command_line.h"
 #include "simulation/scenario_io.h"
@@ -25,9 +26,21 @@ int RunExcitation(const std::vector<std::string>& args) {
   Require(!scenario.empty(), "scenario", "is required");
   Require(window_s > 0.0, "window", "must be > 0");
   Require(hop_s > 0.0, "hop", "must be > 0");
-  const auto truth = simulation::ReadGroundTruthCsv(scenario + "/groundtruth.csv");
+  std::string why;
+  if (!core::CheckRange("window", window_s, 0.0, 1e6, &why) ||
+      !core::CheckRange("hop", hop_s, 0.0, 1e6, &why)) {
+    throw core::InvalidInput("--" + why);
+  }
+  const std::string path = scenario + "/groundtruth.csv";
+  const auto truth = simulation::ReadGroundTruthCsv(path);
+  evaluation::ExcitationSignals signals;
+  try {
+    signals = evaluation::SignalsFromGroundTruth(truth);
+  } catch (const core::InvalidInput& e) {
+    throw core::InvalidInput(path + ": " + e.what());
+  }
   const evaluation::ExcitationReport report =
-      evaluation::AnalyzeExcitation(evaluation::SignalsFromGroundTruth(truth), window_s, hop_s);
+      evaluation::AnalyzeExcitation(signals, window_s, hop_s);
   std::cout << (json ? report.ToJson() : report.BriefReport());
   return 0;
 }

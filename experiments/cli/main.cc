@@ -1,10 +1,13 @@
 /// `viomc`: one program, one sub-command per task (docs/design.md section 9).
+#include <glog/logging.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "core/allocator.h"
 #include "core/errors.h"
+#include "core/text_io.h"
 #include "experiments/cli/command_line.h"
 
 namespace {
@@ -24,10 +27,16 @@ std::string ValidNames() {
   return names;
 }
 
+/// An error as one line of at most ~500 characters, whatever input it quotes.
+std::string OneLine(const char* what) { return viomc::core::Excerpt(what, 500); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
   viomc::core::RetainFreedMemory();
+  // Ceres logs through glog to stderr (a diverging smoother's solver warnings): a divergence is
+  // a recorded result here, so only fatal messages may reach the terminal.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;
@@ -43,13 +52,14 @@ int main(int argc, char** argv) {
     try {
       return c.run(args);
     } catch (const viomc::core::InvalidInput& e) {
-      std::cerr << "viomc " << name << ": " << e.what() << "\n";
+      std::cerr << "viomc " << name << ": " << OneLine(e.what()) << "\n";
       return 2;
     } catch (const std::exception& e) {
-      std::cerr << "viomc " << name << ": error: " << e.what() << "\n";
+      std::cerr << "viomc " << name << ": error: " << OneLine(e.what()) << "\n";
       return 1;
     }
   }
-  std::cerr << "viomc: unknown command '" << name << "' (valid: " << ValidNames() << ")\n";
+  std::cerr << "viomc: unknown command '" << viomc::core::Excerpt(name)
+            << "' (valid: " << ValidNames() << ")\n";
   return 2;
 }

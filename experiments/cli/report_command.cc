@@ -97,17 +97,6 @@ std::string FindScript() {
                            compiled + "'");
 }
 
-/// The manifest of `dir`, or InvalidInput when `dir` is not a sweep folder.
-Manifest ReadManifest(const std::string& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw core::InvalidInput("--in: '" + dir + "' is not a folder");
-  const std::string path = ManifestPath(dir);
-  if (!fs::is_regular_file(path, ec)) {
-    throw core::InvalidInput("--in: '" + dir + "' is not a sweep folder (no manifest.json)");
-  }
-  return Manifest::FromJson(core::ReadFile(path), path);
-}
-
 /// The world options the sweep ran with, parsed back from the manifest's configuration.
 simulation::TrajectoryOptions SweepTrajectory(const Manifest& manifest, uint64_t* world_seed) {
   simulation::WorldOptions world;
@@ -124,6 +113,24 @@ simulation::TrajectoryOptions SweepTrajectory(const Manifest& manifest, uint64_t
   FinishWorldOptions(world_seed_text, &world);
   *world_seed = world.world_seed;
   return world.trajectory;
+}
+
+/// The manifest of `dir`, or InvalidInput when `dir` is not a sweep folder.
+Manifest ReadManifest(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw core::InvalidInput("--in: '" + dir + "' is not a folder");
+  const std::string path = ManifestPath(dir);
+  if (!fs::is_regular_file(path, ec)) {
+    throw core::InvalidInput("--in: '" + dir + "' is not a sweep folder (no manifest.json)");
+  }
+  const Manifest manifest = Manifest::FromJson(core::ReadFile(path), path);
+  try {
+    uint64_t world_seed = 0;
+    SweepTrajectory(manifest, &world_seed);  // its options are checked before any work
+  } catch (const core::InvalidInput& e) {
+    throw core::InvalidInput(path + ": configuration: " + e.what());
+  }
+  return manifest;
 }
 
 json Vec3Json(const core::Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }

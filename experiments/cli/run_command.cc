@@ -37,12 +37,12 @@ std::string StatesCsv(const TrialRecord& record) {
                                e.x.b_g.z(),  e.x.b_a.x(),  e.x.b_a.y(),  e.x.b_a.z()};
     for (double v : values) {
       out += ',';
-      core::AppendNumber(&out, v);
+      core::AppendResult(&out, v);  // a diverged frame's non-finite values are empty fields
     }
     for (int r = 0; r < core::kNavDim; ++r) {
       for (int c = r; c < core::kNavDim; ++c) {
         out += ',';
-        core::AppendNumber(&out, e.P(r, c));
+        core::AppendResult(&out, e.P(r, c));
       }
     }
     out += '\n';
@@ -125,6 +125,8 @@ int RunRun(const std::vector<std::string>& args) {
   const TrialMetrics metrics = ComputeMetrics(record);
   std::vector<core::StampedPose> poses;
   for (const auto& e : record.estimates) {
+    // A TUM line has no empty fields: a diverged frame's non-finite pose is left out.
+    if (!e.x.R_sb.allFinite() || !e.x.T_sb.allFinite()) continue;
     poses.push_back({core::ToSeconds(e.x.t_ns), {e.x.R_sb, e.x.T_sb}});
   }
   core::WriteFileAtomic(out.staging() + "/estimate.tum", core::FormatTum(poses));

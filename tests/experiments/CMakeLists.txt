@@ -19,6 +19,10 @@ viomc_add_test(viomc_sweep_test SOURCES sweep_test.cc LIBS viomc_experiments)
 viomc_add_test(viomc_sweep_command_test SOURCES sweep_command_test.cc)
 target_compile_definitions(viomc_sweep_command_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_sweep_command_test viomc)
+# The reliability promises under bad input and faults (issue 19), end to end, one test per class.
+viomc_add_test(viomc_hardening_test SOURCES hardening_test.cc)
+target_compile_definitions(viomc_hardening_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
+add_dependencies(viomc_hardening_test viomc)
 # Estimator regression through a fixed-seed sweep compared with golden/ within Monte-Carlo spread.
 viomc_add_test(viomc_sweep_golden_test SOURCES sweep_golden_test.cc
                LIBS nlohmann_json::nlohmann_json)

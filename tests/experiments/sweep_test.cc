@@ -322,7 +322,9 @@ TEST_F(SweepTest, DivergedAndFailingTrialsAreRecordedAndTheSweepGoesOn) {
   EXPECT_TRUE(b.complete);
   EXPECT_EQ(b.failed, 4);
   const std::string failing = ReadText(Dir("failing") + "/trials.csv");
-  EXPECT_NE(failing.find("100,tiny-noise-p1,1,0,0,1,ekf,0,0,nan"), std::string::npos);
+  // Their metrics are empty fields, never "nan".
+  EXPECT_NE(failing.find("100,tiny-noise-p1,1,0,0,1,ekf,0,0,,"), std::string::npos);
+  EXPECT_EQ(failing.find("nan"), std::string::npos);
   EXPECT_NE(failing.find(",1,exception: "), std::string::npos);
   const std::string summary = ReadText(Dir("failing") + "/summary.csv");
   EXPECT_NE(summary.find("100,tiny-noise-p1,1,0,0,1,ekf,4,4,"), std::string::npos);
