@@ -23,6 +23,11 @@ add_dependencies(viomc_sweep_command_test viomc)
 viomc_add_test(viomc_hardening_test SOURCES hardening_test.cc)
 target_compile_definitions(viomc_hardening_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
 add_dependencies(viomc_hardening_test viomc)
+# Seeded mutation fuzzing of the file readers (TUM, CSV, checkpoint, manifest, INI variant
+# lines) on the corpus in fuzz_corpus/, a fixed budget; also run under the sanitizer build.
+viomc_add_test(viomc_reader_fuzz_test SOURCES reader_fuzz_test.cc LIBS viomc_experiments)
+target_compile_definitions(viomc_reader_fuzz_test
+                           PRIVATE VIOMC_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus")
 # Estimator regression through a fixed-seed sweep compared with golden/ within Monte-Carlo spread.
 viomc_add_test(viomc_sweep_golden_test SOURCES sweep_golden_test.cc
                LIBS nlohmann_json::nlohmann_json)
