@@ -29,7 +29,9 @@ namespace fs = std::filesystem;
 using testing::ReadText;
 using testing::RunResult;
 using testing::RunViomc;
+using testing::Spawn;
 using testing::TempPath;
+using testing::Words;
 
 /// A sweep of 3 settings x 2 trials of 2 s (about a second).
 const std::string kSmall =
@@ -121,23 +123,6 @@ TEST(Hardening, FullDiskDuringACheckpointIsOneLineNotAnAbort) {
 
 // ---- 2. Silent corruption ---------------------------------------------------------------------
 
-/// Starts viomc with `args` (shell words without quotes) in the background.
-pid_t Spawn(const std::string& args, const std::string& err_file) {
-  std::istringstream in(args);
-  std::vector<std::string> words{std::string(VIOMC_BINARY)};
-  for (std::string w; in >> w;) words.push_back(w);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (std::string& w : words) argv.push_back(w.data());
-    argv.push_back(nullptr);
-    if (!freopen("/dev/null", "w", stdout) || !freopen(err_file.c_str(), "w", stderr)) _exit(126);
-    execv(VIOMC_BINARY, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 int Wait(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
@@ -158,7 +143,7 @@ TEST(Hardening, ConcurrentResumesOfOneFolderAreRefusedByItsLock) {
     const std::string dir = Copy(empty, "race_dir");
     const std::string args = kSmall + " --resume --out " + dir;
     const std::string err_a = TempPath("race_a.txt"), err_b = TempPath("race_b.txt");
-    const pid_t a = Spawn(args, err_a), b = Spawn(args, err_b);
+    const pid_t a = Spawn(Words(args), err_a), b = Spawn(Words(args), err_b);
     const int status_a = Wait(a), status_b = Wait(b);
     for (const auto& [status, err] : {std::pair(status_a, err_a), std::pair(status_b, err_b)}) {
       const std::string text = ReadText(err);

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/testing/files.h"
 
@@ -44,6 +46,30 @@ inline RunResult RunViomc(const std::string& args) {
   r.out = ReadText(out_file);
   r.err = ReadText(err_file);
   return r;
+}
+
+/// The words of `text` separated by white space (no quoting), as Spawn takes them.
+inline std::vector<std::string> Words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+/// Starts `viomc ARGS...` in the background (stdout to /dev/null, stderr to `err_file`); returns
+/// its pid.
+inline pid_t Spawn(const std::vector<std::string>& args, const std::string& err_file) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(VIOMC_BINARY));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!freopen("/dev/null", "w", stdout) || !freopen(err_file.c_str(), "w", stderr)) _exit(126);
+    execv(VIOMC_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 }  // namespace viomc::testing

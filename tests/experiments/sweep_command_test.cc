@@ -24,33 +24,11 @@ using testing::AllFiles;
 using testing::DeterministicSweepFiles;
 using testing::ReadText;
 using testing::RunViomc;
+using testing::Spawn;
 using testing::TempPath;
+using testing::Words;
 
 const std::string kTiny = "sweep --preset tiny --estimators ekf --trials 4 --duration 2";
-
-/// Starts `viomc ARGS...` in the background (stdout and stderr to files); returns its pid.
-pid_t Spawn(const std::vector<std::string>& args, const std::string& err_file) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(VIOMC_BINARY));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stdout);
-    freopen(err_file.c_str(), "w", stderr);
-    execv(VIOMC_BINARY, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-std::vector<std::string> Words(const std::string& text) {
-  std::istringstream in(text);
-  std::vector<std::string> words;
-  std::string w;
-  while (in >> w) words.push_back(w);
-  return words;
-}
 
 /// Waits until the folder has at least `n` setting checkpoints (or 60 s pass).
 void WaitForCheckpoints(const std::string& dir, size_t n) {

@@ -40,7 +40,8 @@ TEST(TrialMetrics, FieldsRoundTripAndTheReasonIsOneCsvField) {
   m.diverged_reason = "exception: a, b\nc";
   std::string text = "x";
   AppendMetricFields(m, &text);
-  EXPECT_EQ(text, "x,0.125,0,0,0,0,0,nan,0,0,0,101,0,7,0,0,0,0,1,exception: a; b;c");
+  // An undefined (NaN) metric is an empty field, never "nan" (docs/design.md section 2.7).
+  EXPECT_EQ(text, "x,0.125,0,0,0,0,0,,0,0,0,101,0,7,0,0,0,0,1,exception: a; b;c");
   const auto fields = core::SplitFields(text, ',');
   ASSERT_EQ(fields.size(), MetricFieldCount() + 1);
   TrialMetrics back;
@@ -52,6 +53,10 @@ TEST(TrialMetrics, FieldsRoundTripAndTheReasonIsOneCsvField) {
   EXPECT_TRUE(back.diverged);
   EXPECT_EQ(back.diverged_reason, "exception: a; b;c");
   EXPECT_THROW(ParseMetricFields(fields, 2, "row", &back), core::InvalidInput);
+  // What older versions wrote still reads.
+  EXPECT_TRUE(std::isnan(ParseMetricNumber("nan", "row")));
+  EXPECT_TRUE(std::isnan(ParseMetricNumber("-nan", "row")));
+  EXPECT_TRUE(std::isinf(ParseMetricNumber("inf", "row")));
 }
 
 TEST(TrialMetrics, AFailedTrialIsNanWithZeroCountsAndTheExceptionText) {
