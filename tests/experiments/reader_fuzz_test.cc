@@ -34,7 +34,7 @@ namespace viomc::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kMutants = 1000;  // per corpus file: ~5 s in all in Release
+constexpr int kMutants = 1000;  // per corpus file: 8.5 s in all in Release (docs/testing.md)
 
 /// One mutation of `text` drawn from `rng`.
 std::string Mutate(std::string text, std::mt19937_64& rng) {
