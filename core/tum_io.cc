@@ -13,6 +13,23 @@ namespace {
 /// The largest position coordinate a TUM file may hold, m.
 constexpr double kMaxCoordinateM = 1e9;
 
+/// Calls visit(line, line_number) for every line of text after a leading BOM.
+template <class Visit>
+void ForEachLine(const std::string& text, Visit visit) {
+  std::string_view all(text);
+  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);
+  size_t start = 0;
+  int line_number = 0;
+  while (start < all.size()) {
+    size_t end = all.find('\n', start);
+    if (end == std::string_view::npos) end = all.size();
+    std::string_view line = all.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    start = end + 1;
+    if (!visit(line, ++line_number)) return;
+  }
+}
+
 }  // namespace
 
 std::string FormatTum(const std::vector<StampedPose>& poses) {
@@ -34,18 +51,9 @@ std::string FormatTum(const std::vector<StampedPose>& poses) {
 
 std::vector<StampedPose> ParseTum(const std::string& text, const std::string& name) {
   std::vector<StampedPose> poses;
-  std::string_view all(text);
-  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);  // a UTF-8 byte-order mark
-  size_t start = 0;
-  int line_number = 0;
-  while (start < all.size()) {
-    size_t end = all.find('\n', start);
-    if (end == std::string_view::npos) end = all.size();
-    const std::string_view line = all.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
+  ForEachLine(text, [&](std::string_view line, int line_number) {
     const std::vector<std::string_view> fields = SplitFields(line, 0);
-    if (fields.empty() || fields.front().front() == '#') continue;
+    if (fields.empty() || fields.front().front() == '#') return true;
     const std::string where = name + ":" + std::to_string(line_number);
     if (fields.size() != 8) {
       throw InvalidInput(where + ": expected 8 columns 't tx ty tz qx qy qz qw', got " +
@@ -75,30 +83,14 @@ std::vector<StampedPose> ParseTum(const std::string& text, const std::string& na
     p.g.T = Vec3(v[1], v[2], v[3]);
     p.g.R = q.toRotationMatrix();
     poses.push_back(p);
-  }
+    return true;
+  });
   return poses;
 }
 
 std::vector<StampedPose> ReadTum(const std::string& path) { return ParseTum(ReadFile(path), path); }
 
 namespace {
-
-/// Calls visit(line, line_number) for every line of text after a leading BOM.
-template <class Visit>
-void ForEachLine(const std::string& text, Visit visit) {
-  std::string_view all(text);
-  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);
-  size_t start = 0;
-  int line_number = 0;
-  while (start < all.size()) {
-    size_t end = all.find('\n', start);
-    if (end == std::string_view::npos) end = all.size();
-    std::string_view line = all.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    start = end + 1;
-    if (!visit(line, ++line_number)) return;
-  }
-}
 
 bool IsBlankOrComment(std::string_view line) {
   const size_t first = line.find_first_not_of(" \t\r");
@@ -119,8 +111,9 @@ std::vector<StampedPose> ParseEurocGroundTruth(const std::string& text, const st
   ForEachLine(text, [&](std::string_view line, int line_number) {
     const std::string where = name + ":" + std::to_string(line_number);
     if (IsViomcGroundTruthHeader(line)) {
-      throw InvalidInput(where + ": this is viomc's groundtruth.csv (quaternion x y z w), not "
-                                 "EuRoC's (w x y z); give groundtruth.tum instead");
+      throw InvalidInput(where +
+                         ": this is viomc's groundtruth.csv (quaternion x y z w), not "
+                         "EuRoC's (w x y z); give groundtruth.tum instead");
     }
     if (IsBlankOrComment(line)) return true;
     const std::vector<std::string_view> fields = SplitFields(line, ',');
@@ -135,8 +128,9 @@ std::vector<StampedPose> ParseEurocGroundTruth(const std::string& text, const st
       }
     }
     if (fields.size() < 8) {
-      throw InvalidInput(where + ": expected at least 8 comma-separated columns 'timestamp_ns, px, "
-                                 "py, pz, qw, qx, qy, qz', got " +
+      throw InvalidInput(where +
+                         ": expected at least 8 comma-separated columns 'timestamp_ns, px, "
+                         "py, pz, qw, qx, qy, qz', got " +
                          std::to_string(fields.size()));
     }
     const long long ns = ParseInteger(fields[0], where, "timestamp_ns");
