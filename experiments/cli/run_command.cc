@@ -74,7 +74,7 @@ int RunRun(const std::vector<std::string>& args) {
   simulation::TrialOptions trial_options;
   estimators::EstimatorOptions estimator_options;
   RunOptions run;
-  std::string out_dir, world_seed, seed, estimator = "ekf";
+  std::string out_dir, world_seed, seed, setting_text = "0", trial_text = "0", estimator = "ekf";
   std::vector<std::string> variant_texts;
   double assumed_sigma_px = 1.0;
   po::options_description desc("viomc run");
@@ -87,6 +87,12 @@ int RunRun(const std::vector<std::string>& args) {
       "options (as in viomc sweep)");
   add("out", po::value(&out_dir), "folder to create for estimate.tum, states.csv, metrics.json");
   add("seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)");
+  add("setting", po::value(&setting_text)->default_value(setting_text),
+      "setting index of the trial key (integer >= 0): with --seed and --trial, the key of trial "
+      "--trial of that setting in a sweep of master seed --seed (the setting's index is in the "
+      "sweep's manifest.json; give its noise options too)");
+  add("trial", po::value(&trial_text)->default_value(trial_text),
+      "trial index of the trial key (integer >= 0), as in a sweep's trials.csv");
   add("assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
       "pixel noise std the estimator assumes, px");
   AddWorldOptions(&desc, &world_options, &world_seed);
@@ -107,6 +113,8 @@ int RunRun(const std::vector<std::string>& args) {
   FinishEstimatorOptions(estimator_options, run);
   simulation::TrialKey key;
   key.seed = ParseSeed(seed, "seed");
+  key.setting = ParseSeed(setting_text, "setting");
+  key.trial = ParseSeed(trial_text, "trial");
   const estimators::SensorModel sensors =
       SensorsFor(world_options, trial_options, assumed_sigma_px);
   std::vector<estimators::Variant> definitions;
@@ -137,6 +145,7 @@ int RunRun(const std::vector<std::string>& args) {
   }
   out.Commit();
   std::cout << estimator << " on world " << world_options.world_seed << ", trial seed " << key.seed
+            << " setting " << key.setting << " trial " << key.trial
             << " (sigma_px " << trial_options.corruption.sigma_px << ", drift "
             << trial_options.corruption.drift_px << ", attribution "
             << trial_options.corruption.attribution << ", assumed " << assumed_sigma_px << ")\n"

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -89,6 +90,50 @@ TEST(Cli, RunWritesTrajectoryStatesAndMetrics) {
   EXPECT_EQ(std::count(states.begin(), states.end(), '\n'), 102);
   const std::string header = states.substr(0, states.find('\n'));
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), 16 + 120);
+}
+
+// `viomc run --seed S --setting K --trial I` is trial I of setting K of a sweep with master seed S:
+// the same key, so the same start draw and noise, so the same numbers to the last bit (both files
+// print doubles round-trip exactly). Two trials of the setting must also differ from each other,
+// so a run that ignored --trial (the key (S, 0, 0) of before) cannot pass.
+TEST(Cli, RunReproducesOneTrialOfASweep) {
+  const std::string sweep = TempPath("run_sweep_trial");
+  const auto s = RunViomc("sweep --preset tiny --estimators ekf --trials 3 --duration 2 --seed 5 "
+                          "--progress quiet --out " + sweep);
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  // Row of (setting 100 = tiny-noise-p1, trial I): ate_se3_rmse and nees_pose_mean as written.
+  std::istringstream rows(ReadText(fs::path(sweep) / "trials.csv"));
+  std::string line;
+  std::getline(rows, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream h(line);
+    for (std::string f; std::getline(h, f, ',');) header.push_back(f);
+  }
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  std::map<std::string, std::vector<std::string>> by_trial;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    std::istringstream r(line);
+    for (std::string x; std::getline(r, x, ',');) f.push_back(x);
+    if (f[column("setting")] == "100") by_trial[f[column("trial")]] = f;
+  }
+  ASSERT_EQ(by_trial.size(), 3u);
+  std::vector<double> ate;
+  for (const char* trial : {"1", "2"}) {
+    const std::string out = TempPath(std::string("run_trial_") + trial);
+    const auto r = RunViomc("run --duration 2 --sigma-px 1 --assumed-sigma-px 1 --seed 5 "
+                            "--setting 100 --trial " + std::string(trial) + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto metrics = nlohmann::json::parse(ReadText(fs::path(out) / "metrics.json"));
+    const std::vector<std::string>& row = by_trial[trial];
+    EXPECT_EQ(metrics["ate_se3_rmse"].get<double>(), std::stod(row[column("ate_se3_rmse")]));
+    EXPECT_EQ(metrics["nees_pose_mean"].get<double>(), std::stod(row[column("nees_pose_mean")]));
+    ate.push_back(metrics["ate_se3_rmse"].get<double>());
+  }
+  EXPECT_NE(ate[0], ate[1]);
 }
 
 // A variant defined in an INI file (one `variant =` line each) runs its base with the overrides:
