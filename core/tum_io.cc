@@ -30,6 +30,40 @@ void ForEachLine(const std::string& text, Visit visit) {
   }
 }
 
+/// A position coordinate as read: its value, its text and its column's name (for messages).
+struct Coordinate {
+  double value;
+  std::string_view text;
+  const char* column;
+};
+
+/// Appends the pose of the line `where` whose columns were read as finite numbers (t in seconds),
+/// with the checks every pose file gets: each coordinate within 1e9 m, a quaternion of non-zero
+/// finite norm (normalized here, as evo does), and a time not before the previous pose's (equal
+/// stamps are accepted). Throws InvalidInput("WHERE: why") otherwise.
+void AppendPose(const std::string& where, double t_s, const Coordinate (&position)[3],
+                Eigen::Quaterniond q, std::vector<StampedPose>* poses) {
+  // Metrics square and sum positions: a coordinate this large would overflow them to inf.
+  for (const Coordinate& c : position) {
+    if (std::abs(c.value) > kMaxCoordinateM) {
+      throw InvalidInput(where + ": " + c.column + " '" + Excerpt(c.text) + "' is beyond 1e9 m");
+    }
+  }
+  const double norm = q.norm();
+  if (!(norm > 1e-12)) throw InvalidInput(where + ": the quaternion has zero norm");
+  // Finite components near the double range (1e308) square to inf: no rotation to read.
+  if (!std::isfinite(norm)) throw InvalidInput(where + ": the quaternion's norm overflows");
+  q.coeffs() /= norm;
+  if (!poses->empty() && t_s < poses->back().t_s) {
+    throw InvalidInput(where + ": time stamp goes backwards (previous line has a later one)");
+  }
+  StampedPose p;
+  p.t_s = t_s;
+  p.g.T = Vec3(position[0].value, position[1].value, position[2].value);
+  p.g.R = q.toRotationMatrix();
+  poses->push_back(p);
+}
+
 }  // namespace
 
 std::string FormatTum(const std::vector<StampedPose>& poses) {
@@ -62,27 +96,11 @@ std::vector<StampedPose> ParseTum(const std::string& text, const std::string& na
     static const char* const kColumns[8] = {"t", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
     double v[8];
     for (int i = 0; i < 8; ++i) v[i] = ParseFinite(fields[i], where, kColumns[i]);
-    // Metrics square and sum positions: a coordinate this large would overflow them to inf.
-    for (int i = 1; i < 4; ++i) {
-      if (std::abs(v[i]) > kMaxCoordinateM) {
-        throw InvalidInput(where + ": " + kColumns[i] + " '" + Excerpt(fields[i]) +
-                           "' is beyond 1e9 m");
-      }
-    }
-    Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    const double norm = q.norm();
-    if (!(norm > 1e-12) || !std::isfinite(norm)) {
-      throw InvalidInput(where + ": the quaternion has zero norm");
-    }
-    q.coeffs() /= norm;
-    if (!poses.empty() && v[0] < poses.back().t_s) {
-      throw InvalidInput(where + ": time stamp goes backwards (previous line has a later one)");
-    }
-    StampedPose p;
-    p.t_s = v[0];
-    p.g.T = Vec3(v[1], v[2], v[3]);
-    p.g.R = q.toRotationMatrix();
-    poses.push_back(p);
+    AppendPose(where, v[0],
+               {{v[1], fields[1], kColumns[1]},
+                {v[2], fields[2], kColumns[2]},
+                {v[3], fields[3], kColumns[3]}},
+               Eigen::Quaterniond(v[7], v[4], v[5], v[6]), &poses);
     return true;
   });
   return poses;
@@ -137,18 +155,11 @@ std::vector<StampedPose> ParseEurocGroundTruth(const std::string& text, const st
     static const char* const kColumns[7] = {"px", "py", "pz", "qw", "qx", "qy", "qz"};
     double v[7];
     for (int i = 0; i < 7; ++i) v[i] = ParseFinite(fields[i + 1], where, kColumns[i]);
-    Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-    const double norm = q.norm();
-    if (!(norm > 1e-12)) throw InvalidInput(where + ": the quaternion has zero norm");
-    q.coeffs() /= norm;
-    StampedPose p;
-    p.t_s = static_cast<double>(ns) / 1e9;
-    if (!poses.empty() && p.t_s < poses.back().t_s) {
-      throw InvalidInput(where + ": time stamp goes backwards (previous line has a later one)");
-    }
-    p.g.T = Vec3(v[0], v[1], v[2]);
-    p.g.R = q.toRotationMatrix();
-    poses.push_back(p);
+    AppendPose(where, static_cast<double>(ns) / 1e9,
+               {{v[0], fields[1], kColumns[0]},
+                {v[1], fields[2], kColumns[1]},
+                {v[2], fields[3], kColumns[2]}},
+               Eigen::Quaterniond(v[3], v[4], v[5], v[6]), &poses);
     return true;
   });
   return poses;

@@ -23,8 +23,9 @@ std::string FormatTum(const std::vector<StampedPose>& poses);
 /// Parses TUM text: one pose per line as 8 numbers separated by any white space; empty lines and
 /// lines whose first non-blank character is '#' are skipped, and so is a leading UTF-8 BOM. The
 /// quaternion is normalized (as evo does). Throws InvalidInput("NAME:LINE: why") for a wrong column
-/// count, a field that is not a finite number, a position coordinate beyond 1e9 m, a zero
-/// quaternion, or a time stamp smaller than the previous one (equal stamps are accepted). `name` is used in the messages only.
+/// count, a field that is not a finite number, a position coordinate beyond 1e9 m, a quaternion
+/// whose norm is zero or overflows, or a time stamp smaller than the previous one (equal stamps
+/// are accepted). `name` is used in the messages only.
 std::vector<StampedPose> ParseTum(const std::string& text, const std::string& name);
 
 /// Reads a TUM file: ReadFile (InvalidInput "PATH: cannot read") then ParseTum.
@@ -34,8 +35,9 @@ std::vector<StampedPose> ReadTum(const std::string& path);
 /// integer nanoseconds, position, quaternion w x y z; more fields are ignored), t_s = ns / 1e9 as
 /// evo computes it. Empty lines, '#' lines, a BOM and a first line that is a header (its first
 /// field not a number) are skipped. The quaternion is normalized. Throws InvalidInput("NAME:LINE:
-/// why") as ParseTum does, and for viomc's own groundtruth.csv (quaternion x y z w, header
-/// "timestamp_ns,p_x,...") says to give groundtruth.tum instead.
+/// why") for the same faults as ParseTum (the pose checks are one function of both), and for
+/// viomc's own groundtruth.csv (quaternion x y z w, header "timestamp_ns,p_x,...") says to give
+/// groundtruth.tum instead.
 std::vector<StampedPose> ParseEurocGroundTruth(const std::string& text, const std::string& name);
 
 /// Format of a pose file.

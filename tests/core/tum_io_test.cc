@@ -68,6 +68,9 @@ TEST(TumIoTest, ErrorsNameFileAndLine) {
   EXPECT_EQ(ParseError("0 1 2 3 0 0 0 1\nnan 1 2 3 0 0 0 1\n").rfind("f.tum:2: t 'nan'", 0), 0u);
   EXPECT_EQ(ParseError("0 1 2 inf 0 0 0 1\n").rfind("f.tum:1: tz 'inf'", 0), 0u);
   EXPECT_EQ(ParseError("0 1 2 3 0 0 0 0\n").rfind("f.tum:1: the quaternion has zero norm", 0), 0u);
+  EXPECT_EQ(ParseError("0 1 2 3 0 0 1e308 1e308\n"), "f.tum:1: the quaternion's norm overflows");
+  EXPECT_EQ(ParseError("0 1e10 2 3 0 0 0 1\n"), "f.tum:1: tx '1e10' is beyond 1e9 m");
+  EXPECT_EQ(ParseError("0 1 2 1e9 0 0 0 1\n"), "");  // the bound itself is a coordinate
   EXPECT_EQ(ParseError("1 1 2 3 0 0 0 1\n0.5 1 2 3 0 0 0 1\n")
                 .rfind("f.tum:2: time stamp goes backwards", 0),
             0u);
@@ -127,11 +130,18 @@ TEST(EurocGroundTruthTest, ErrorsNameFileAndLine) {
   EXPECT_EQ(EurocError("5.5,1,2,3,1,0,0,0\n").rfind("gt.csv:1: timestamp_ns '5.5'", 0), 0u);
   EXPECT_EQ(EurocError("5,1,y,3,1,0,0,0\n").rfind("gt.csv:1: py 'y' is not a finite number", 0),
             0u);
-  EXPECT_EQ(EurocError("5,1,2,3,0,0,0,0\n").rfind("gt.csv:1: the quaternion has zero norm", 0),
-            0u);
+  EXPECT_EQ(EurocError("5,1,2,3,0,0,0,0\n").rfind("gt.csv:1: the quaternion has zero norm", 0), 0u);
   EXPECT_EQ(EurocError("9,1,2,3,1,0,0,0\n8,1,2,3,1,0,0,0\n")
                 .rfind("gt.csv:2: time stamp goes backwards", 0),
             0u);
+  // The pose checks ParseTum has (one function of both readers): a coordinate beyond 1e9 m
+  // would overflow the metrics' sums of squares, a quaternion of 1e308 components has no finite
+  // norm (before, both were read: the second as the zero matrix).
+  EXPECT_EQ(EurocError("5,1,2,3,1,0,0,0\n6,1,-1e10,3,1,0,0,0\n"),
+            "gt.csv:2: py '-1e10' is beyond 1e9 m");
+  EXPECT_EQ(EurocError("5,1,2,3,1e308,1e308,0,0\n"), "gt.csv:1: the quaternion's norm overflows");
+  EXPECT_EQ(EurocError("5,1,2,3,1,nan,0,0\n"), "gt.csv:1: qx 'nan' is not a finite number");
+  EXPECT_EQ(EurocError("5,1,2,3,1,0,0,inf\n"), "gt.csv:1: qz 'inf' is not a finite number");
   // viomc's own groundtruth.csv has the quaternion x y z w: refused, not misread.
   EXPECT_EQ(EurocError("timestamp_ns,p_x,p_y,p_z,q_x,q_y,q_z,q_w,v_x\n0,0,0,0,0,0,0,1,0\n")
                 .rfind("gt.csv:1: this is viomc's groundtruth.csv", 0),

@@ -1,11 +1,12 @@
 /// A seeded mutation fuzz test of the readers of files a user or a damaged disk may hand viomc:
-/// TUM trajectories, ground-truth CSV, checkpoints, manifests and the variant syntax of INI files.
-/// Each input of the corpus (tests/experiments/fuzz_corpus/) is mutated a fixed number of times
-/// (byte flips, insertions, deletions, duplicated and cut lines, numbers made huge or not
-/// numbers) by a seeded generator; every mutant must either parse or throw core::InvalidInput
-/// whose message is one line naming the file. Under the sanitizer build (.ci/run) this also
-/// checks that no mutant reads out of bounds or overflows. The budget is fixed (kMutants per
-/// input) so a run takes a few seconds, and a failure names its seed and mutant to replay.
+/// TUM trajectories, EuRoC and viomc ground-truth CSV, checkpoints, manifests and the variant
+/// syntax of INI files. Each input of the corpus (tests/experiments/fuzz_corpus/) is mutated a
+/// fixed number of times (byte flips, insertions, deletions, duplicated and cut lines, numbers made
+/// huge or not numbers) by a seeded generator; every mutant must either parse or throw
+/// core::InvalidInput whose message is one line naming the file. Under the sanitizer build
+/// (.ci/run) this also checks that no mutant reads out of bounds or overflows. The budget is fixed
+/// (kMutants per input) so a run takes a few seconds, and a failure names its seed and mutant to
+/// replay.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -149,6 +150,12 @@ void Fuzz(const std::string& name, uint64_t seed,
 TEST(ReaderFuzz, Tum) {
   Fuzz("estimate.tum", 1,
        [](const std::string& text, const std::string& where) { core::ParseTum(text, where); });
+}
+
+TEST(ReaderFuzz, EurocGroundTruth) {
+  Fuzz("euroc_groundtruth.csv", 6, [](const std::string& text, const std::string& where) {
+    core::ParseEurocGroundTruth(text, where);
+  });
 }
 
 TEST(ReaderFuzz, GroundTruthCsv) {
