@@ -95,8 +95,19 @@ core::FolderLock CreateSweepFolder(const std::string& dir, const std::string& ma
     fs::create_directory(staging / "state");
     core::WriteFileAtomic(ManifestPath(staging.string()), manifest_json);
     if (fs::exists(target, ec)) fs::remove(target, ec);  // empty, checked by the caller
-    fs::rename(staging, target);                         // the lock moves with its file
+    fs::rename(staging, target, ec);                     // the lock moves with its file
+    if (ec && !EmptyOrMissing(target)) {
+      // Another sweep found the folder missing too and created it first: that one runs.
+      throw InvalidInput("--" + option + ": '" + dir +
+                         "' is in use by another viomc process (it created the folder "
+                         "meanwhile); wait for it to end, then --resume it if it stopped");
+    }
+    if (ec) throw fs::filesystem_error("cannot rename", staging, target, ec);
     return lock;
+  } catch (const InvalidInput&) {
+    fs::remove_all(staging, ec);
+    core::RemoveCreatedParents(target, created_parents);  // only those left empty
+    throw;
   } catch (const std::exception& e) {
     fs::remove_all(staging, ec);
     core::RemoveCreatedParents(target, created_parents);

@@ -31,7 +31,8 @@ core::FolderLock LockSweepFolder(const std::string& dir, const std::string& opti
 /// sibling renamed into place) and returns its exclusive lock; `dir` must be empty or missing.
 /// Staging folders killed processes left for `dir` are removed first, and parents created for it
 /// are removed again on failure. Throws core::InvalidInput naming --`option` when the staging
-/// folder cannot be made.
+/// folder cannot be made, or when another process created `dir` meanwhile (two sweeps started
+/// at once on a new folder: one runs, the other is refused).
 core::FolderLock CreateSweepFolder(const std::string& dir, const std::string& manifest_json,
                                    const std::string& option);
 

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -61,12 +62,17 @@ void ExpectRefused(const RunResult& r, const std::string& expect, const std::str
   EXPECT_NE(r.err.find(expect), std::string::npos) << what << "\n" << r.err;
 }
 
-/// A finished sweep folder of kSmall (made once per test program, copied per use).
-std::string FinishedSweep(const std::string& name, const std::string& extra = "") {
+/// The folder `name` holding the finished sweep `viomc SWEEP --out ...`.
+std::string FinishedSweepOf(const std::string& sweep, const std::string& name) {
   const std::string dir = TempPath(name);
-  const RunResult r = RunViomc(kSmall + extra + " --out " + dir);
+  const RunResult r = RunViomc(sweep + " --out " + dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return dir;
+}
+
+/// A finished sweep folder of kSmall with `extra` options.
+std::string FinishedSweep(const std::string& name, const std::string& extra = "") {
+  return FinishedSweepOf(kSmall + extra, name);
 }
 
 std::string Copy(const std::string& from, const std::string& name) {
@@ -123,10 +129,60 @@ TEST(Hardening, FullDiskDuringACheckpointIsOneLineNotAnAbort) {
 
 // ---- 2. Silent corruption ---------------------------------------------------------------------
 
+/// The hidden entries beside `path` (staging folders).
+std::vector<std::string> HiddenSiblings(const std::string& path) {
+  std::vector<std::string> hidden;
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path())) {
+    if (e.path().filename().string().rfind("." + fs::path(path).filename().string(), 0) == 0) {
+      hidden.push_back(e.path().filename().string());
+    }
+  }
+  return hidden;
+}
+
 int Wait(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// What one of two viomc processes started together gave.
+struct Racer {
+  int status;
+  std::string err;
+};
+
+/// Starts `viomc ARGS` twice at once (both children forked first, then let go together) and
+/// waits for both.
+std::vector<Racer> RunTwoAtOnce(const std::string& args) {
+  const std::string err_a = TempPath("race_a.txt"), err_b = TempPath("race_b.txt");
+  int gate[2];
+  EXPECT_EQ(pipe(gate), 0);
+  const pid_t a = Spawn(Words(args), err_a, gate[0]), b = Spawn(Words(args), err_b, gate[0]);
+  EXPECT_EQ(write(gate[1], "go", 2), 2);
+  close(gate[0]);
+  close(gate[1]);
+  const int status_a = Wait(a), status_b = Wait(b);
+  return {{status_a, ReadText(err_a)}, {status_b, ReadText(err_b)}};
+}
+
+/// Checks a race of two sweeps on one folder: one ran (exit 0), the other was refused in one
+/// line (exit 2) holding one of `refusals`; returns the index of the refusal seen (-1 if none).
+int ExpectOneRanOneRefused(const std::vector<Racer>& racers,
+                           const std::vector<std::string>& refusals) {
+  int ran = 0, seen = -1;
+  for (const Racer& r : racers) {
+    EXPECT_TRUE(r.status == 0 || r.status == 2) << r.status << ": " << r.err;
+    if (r.status == 0) ++ran;
+    if (r.status != 2) continue;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (size_t i = 0; i < refusals.size(); ++i) {
+      if (r.err.find(refusals[i]) != std::string::npos) seen = static_cast<int>(i);
+    }
+    EXPECT_GE(seen, 0) << r.err;
+  }
+  EXPECT_EQ(ran, 1) << racers[0].err << racers[1].err;
+  return seen;
 }
 
 TEST(Hardening, ConcurrentResumesOfOneFolderAreRefusedByItsLock) {
@@ -137,27 +193,48 @@ TEST(Hardening, ConcurrentResumesOfOneFolderAreRefusedByItsLock) {
   fs::create_directories(empty);
   fs::copy(reference + "/manifest.json", empty + "/manifest.json");
   // Many tries of two resumes started together (8: ~10 s; before the lock both "completed" and
-  // trials.csv could hold duplicated rows).
+  // trials.csv could hold duplicated rows). The one that starts second after the first ended
+  // finds nothing to do and succeeds too.
   int refused = 0;
   for (int attempt = 0; attempt < 8; ++attempt) {
     const std::string dir = Copy(empty, "race_dir");
-    const std::string args = kSmall + " --resume --out " + dir;
-    const std::string err_a = TempPath("race_a.txt"), err_b = TempPath("race_b.txt");
-    const pid_t a = Spawn(Words(args), err_a), b = Spawn(Words(args), err_b);
-    const int status_a = Wait(a), status_b = Wait(b);
-    for (const auto& [status, err] : {std::pair(status_a, err_a), std::pair(status_b, err_b)}) {
-      const std::string text = ReadText(err);
-      EXPECT_TRUE(status == 0 || status == 2) << status << ": " << text;
-      if (status == 2) {
+    const std::vector<Racer> racers = RunTwoAtOnce(kSmall + " --resume --out " + dir);
+    for (const Racer& r : racers) {
+      EXPECT_TRUE(r.status == 0 || r.status == 2) << r.status << ": " << r.err;
+      if (r.status == 2) {
         ++refused;
-        EXPECT_NE(text.find("is in use by another viomc process"), std::string::npos) << text;
-        EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+        EXPECT_NE(r.err.find("is in use by another viomc process"), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
       }
     }
-    EXPECT_TRUE(status_a == 0 || status_b == 0) << "one of them must run";
+    EXPECT_TRUE(racers[0].status == 0 || racers[1].status == 0) << "one of them must run";
     EXPECT_EQ(ReadText(dir + "/trials.csv"), expected) << "attempt " << attempt;
   }
   EXPECT_GE(refused, 1) << "in 8 tries the two resumes never overlapped";
+}
+
+TEST(Hardening, ConcurrentSweepsCreatingOneNewFolderRunOnce) {
+  // Two sweeps started together on a folder that does not exist yet: when both find it missing,
+  // each builds it in its own staging folder and the second to rename its staging folder into
+  // place is refused (before: exit 1, "cannot move ... Directory not empty"); one that starts
+  // after the other created the folder is told it holds another sweep. Both find it missing in
+  // about 1 try of 4 (measured: 7 of 30), so 30 tries of a 0.5 s sweep (~12 s) all but surely
+  // (0.77^30 = 4e-4) see it at least once.
+  const std::string sweep = ReplaceFirst(kSmall, "--duration 2", "--duration 0.5");
+  const std::string expected =
+      ReadText(FinishedSweepOf(sweep, "new_race_reference") + "/trials.csv");
+  int collided = 0;
+  for (int attempt = 0; attempt < 30; ++attempt) {
+    const std::string dir = TempPath("new_race_dir");
+    const int seen =
+        ExpectOneRanOneRefused(RunTwoAtOnce(sweep + " --out " + dir),
+                               {"(it created the folder meanwhile)", "holds another sweep"});
+    collided += seen == 0;
+    EXPECT_EQ(ReadText(dir + "/trials.csv"), expected) << "attempt " << attempt;
+    EXPECT_TRUE(HiddenSiblings(dir).empty()) << "attempt " << attempt;
+  }
+  std::printf("both found the folder missing in %d of 30 tries\n", collided);
+  EXPECT_GE(collided, 1) << "in 30 tries the two sweeps never both found the folder missing";
 }
 
 TEST(Hardening, EditedOrCutCheckpointsAreRefused) {
@@ -294,17 +371,6 @@ TEST(Hardening, BadInputIsRefusedByEveryCommand) {
 
 // ---- 5. Leftovers -----------------------------------------------------------------------------
 
-/// The hidden entries beside `path` (staging folders).
-std::vector<std::string> HiddenSiblings(const std::string& path) {
-  std::vector<std::string> hidden;
-  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path())) {
-    if (e.path().filename().string().rfind("." + fs::path(path).filename().string(), 0) == 0) {
-      hidden.push_back(e.path().filename().string());
-    }
-  }
-  return hidden;
-}
-
 TEST(Hardening, NothingIsLeftBehind) {
   // A trailing slash on --out: before, the work ended in "cannot move ... Directory not empty".
   const std::string scenario = TempPath("slash_scenario"), sweep = TempPath("slash_sweep");
@@ -373,6 +439,108 @@ TEST(Hardening, DivergedTrialsWriteTheirReasonAndNoNonFiniteNumber) {
   const std::string run = TempPath("nonfinite_run");
   ASSERT_EQ(RunViomc("run --duration 2 --divergence-position 1e-4 --out " + run).exit_code, 0);
   EXPECT_FALSE(HoldsNonFinite(ReadText(run + "/states.csv")));
+}
+
+/// The comma-separated fields of one line.
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+/// The lines of a text.
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+TEST(Hardening, ANonFiniteCovarianceIsWrittenAsEmptyFieldsAtTheFrameWhereItDiverged) {
+  // A prior velocity std of 1e154 m/s is in range (any positive number is) and squares to 1e308,
+  // the edge of the double range: started at the truth, the EKF's propagation overflows its
+  // covariance to inf within 1.4 s while its state stays finite, a real "non-finite covariance"
+  // divergence (before issue 19, states.csv's last row held inf and -nan).
+  const std::string huge = " --start-state truth --prior-velocity-std 1e154";
+  const std::string run = TempPath("nonfinite_cov_run");
+  const RunResult r = RunViomc("run --duration 2" + huge + " --out " + run);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string metrics = ReadText(run + "/metrics.json");
+  EXPECT_NE(metrics.find("\"diverged_reason\": \"non-finite covariance\""), std::string::npos)
+      << metrics;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(metrics, m, std::regex("\"frames\": ([0-9]+)"))) << metrics;
+  const size_t frames = std::stoul(m[1].str());
+  const std::vector<std::string> rows = Lines(ReadText(run + "/states.csv"));
+  ASSERT_EQ(rows.size(), frames + 1) << "a header and one row per recorded frame";
+  ASSERT_LT(frames, 51u) << "the 2 s trial (51 frames) must stop early";
+  EXPECT_FALSE(HoldsNonFinite(ReadText(run + "/states.csv")));
+  // Columns: timestamp_ns, 16 state values, then the 120 covariance entries.
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = Fields(rows[i]);
+    ASSERT_EQ(f.size(), 1u + 16u + 120u) << "row " << i;
+    const bool last = i + 1 == rows.size();
+    size_t empty = 0;
+    for (size_t c = 1; c < f.size(); ++c) {
+      if (f[c].empty()) {
+        ++empty;
+        EXPECT_GT(c, 16u) << "the state is finite: only covariance fields may be empty";
+      }
+    }
+    if (last) {
+      EXPECT_GT(empty, 0u) << "the diverged frame's covariance";
+      // The frame it diverged at is the last recorded one, number frames - 1 (25 Hz from 0).
+      EXPECT_EQ(f[0], std::to_string((frames - 1) * 40000000ull));
+    } else {
+      EXPECT_EQ(empty, 0u) << "row " << i << " of " << frames;
+    }
+  }
+  // The same divergence in a sweep: trials.csv and summary.csv hold the reason, the frames and
+  // empty metrics, never nan or inf.
+  const std::string dir = FinishedSweep("nonfinite_cov_sweep", huge);
+  const std::string trials = ReadText(dir + "/trials.csv");
+  EXPECT_FALSE(HoldsNonFinite(trials)) << trials;
+  EXPECT_FALSE(HoldsNonFinite(ReadText(dir + "/summary.csv")));
+  const std::vector<std::string> lines = Lines(trials);
+  ASSERT_EQ(lines.size(), 1u + 6u);
+  const std::vector<std::string> header = Fields(lines[0]);
+  const size_t frames_column = std::find(header.begin(), header.end(), "frames") - header.begin();
+  const size_t ate_column =
+      std::find(header.begin(), header.end(), "ate_se3_rmse") - header.begin();
+  ASSERT_LT(frames_column, header.size());
+  ASSERT_LT(ate_column, header.size());
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = Fields(lines[i]);
+    ASSERT_EQ(f.size(), header.size()) << lines[i];
+    EXPECT_EQ(f.back(), "non-finite covariance") << lines[i];
+    EXPECT_EQ(f[ate_column], "") << lines[i];
+    const long recorded = std::stol(f[frames_column]);
+    EXPECT_GT(recorded, 1) << lines[i];
+    EXPECT_LT(recorded, 51) << lines[i];
+  }
+}
+
+TEST(Hardening, ADivergingSmootherLeavesNoCeresLogOnStderr) {
+  // A prior gyro bias std of 1e10 rad/s (in range) makes the smoother's first window so badly
+  // conditioned that Ceres' dense Cholesky fails: Ceres then logs warnings ("Linear solver
+  // failure") and an error ("Terminating: ...") through glog, which viomc keeps off the
+  // terminal; the trial is a recorded divergence, and stderr stays empty.
+  const std::string run = TempPath("swf_diverged");
+  const RunResult r =
+      RunViomc("run --estimator swf --duration 2 --prior-gyro-bias-std 1e10 --out " + run);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadText(run + "/metrics.json").find("\"diverged\": true"), std::string::npos);
+  EXPECT_EQ(r.err, "");
+  const std::string sweep = TempPath("swf_diverged_sweep");
+  const RunResult s = RunViomc(
+      "sweep --preset tiny --estimators swf --trials 2 --duration 2 --progress quiet "
+      "--prior-gyro-bias-std 1e10 --out " +
+      sweep);
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NE(ReadText(sweep + "/trials.csv").find(",1,"), std::string::npos);
+  EXPECT_EQ(s.err, "");
 }
 
 // ---- 7. Messages cut --------------------------------------------------------------------------

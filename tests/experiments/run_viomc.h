@@ -57,10 +57,14 @@ inline std::vector<std::string> Words(const std::string& text) {
 }
 
 /// Starts `viomc ARGS...` in the background (stdout to /dev/null, stderr to `err_file`); returns
-/// its pid.
-inline pid_t Spawn(const std::vector<std::string>& args, const std::string& err_file) {
+/// its pid. With a `gate` (the read end of a pipe) the child waits for one byte on it before it
+/// starts viomc, so that several children can be let go at once.
+inline pid_t Spawn(const std::vector<std::string>& args, const std::string& err_file,
+                   int gate = -1) {
   const pid_t pid = fork();
   if (pid == 0) {
+    char byte = 0;
+    if (gate >= 0 && read(gate, &byte, 1) != 1) _exit(125);
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(VIOMC_BINARY));
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));

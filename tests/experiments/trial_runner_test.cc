@@ -1,13 +1,16 @@
-/// The trial runner's start state: a draw of N(truth, P0) per trial, reproducible from its key.
+/// The trial runner's start state: a draw of N(truth, P0) per trial, reproducible from its key;
+/// a diverged trial's record ends at the frame where it diverged.
 #include "experiments/trial_runner.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 
 #include "core/so3.h"
 #include "evaluation/consistency.h"
+#include "simulation/scenario.h"
 
 namespace viomc::experiments {
 namespace {
@@ -72,6 +75,40 @@ TEST(TrialRunner, StartStateDrawIsReproducibleFromItsKeyAlone) {
   EXPECT_NE(ErrorOf(truth, a), ErrorOf(truth, DrawStartState(truth, P0, {0, 2, 6})));
   EXPECT_NE(ErrorOf(truth, a), ErrorOf(truth, DrawStartState(truth, P0, {0, 3, 5})));
   EXPECT_NE(ErrorOf(truth, a), ErrorOf(truth, DrawStartState(truth, P0, {1, 2, 5})));
+}
+
+TEST(TrialRunner, ADivergedTrialEndsAtTheFrameWhereItDiverged) {
+  // The frame of a divergence is what trials.csv's `frames` says (docs/design.md 7.3): the
+  // record holds every frame up to and including the first whose check failed, and no more, so
+  // that frame is number frames - 1. A 1 cm threshold is crossed within a few seconds by the
+  // default EKF at 1 px (its error grows from the 1 mm prior), well before the 4 s trial ends.
+  simulation::WorldOptions world_options;
+  world_options.trajectory.duration_s = 4.0;
+  const simulation::World world = simulation::MakeWorld(world_options);
+  simulation::TrialOptions trial_options;
+  trial_options.corruption.sigma_px = 1.0;
+  const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, {0, 0, 0});
+  RunOptions run;
+  run.divergence_position_m = 0.01;
+  const TrialRecord r = RunTrial(world, trial, "ekf", SensorsFor(world.options, trial_options, 1.0),
+                                 estimators::EstimatorOptions{}, run);
+  ASSERT_TRUE(r.diverged);
+  EXPECT_EQ(r.divergence, Divergence::kPositionError);
+  const size_t frames = r.estimates.size();
+  std::printf("diverged at frame %zu of %zu: %s\n", frames - 1, trial.frames.size(),
+              r.diverged_reason.c_str());
+  ASSERT_GE(frames, 2u);
+  ASSERT_LT(frames, trial.frames.size()) << "the trial must stop early";
+  EXPECT_EQ(static_cast<size_t>(ComputeMetrics(r).frames), frames);
+  for (size_t i = 0; i < frames; ++i) {
+    EXPECT_EQ(r.estimates[i].x.t_ns, trial.frames[i].t_ns) << "frame " << i;
+    const double error = (r.estimates[i].x.T_sb - r.truth[i].T_sb).norm();
+    if (i + 1 < frames) {
+      EXPECT_LE(error, run.divergence_position_m) << "frame " << i << " of " << frames;
+    } else {
+      EXPECT_GT(error, run.divergence_position_m) << "the last frame is the diverged one";
+    }
+  }
 }
 
 }  // namespace
