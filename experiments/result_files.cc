@@ -169,15 +169,25 @@ double Median(std::vector<double> v) {
   return 0.5 * (*std::max_element(v.begin(), v.begin() + h) + upper);
 }
 
+/// `v` for a terminal line with `digits` significant digits; "-" when it is undefined (a
+/// statistic of trials that all diverged), never nan.
+std::string Brief(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream out;
+  out.precision(digits);
+  out << v;
+  return out.str();
+}
+
 }  // namespace
 
 std::string SettingSummary::BriefReport() const {
+  auto text = [](double v) { return Brief(v, 4); };
   std::ostringstream out;
-  out.precision(4);
   out << setting_name << " " << estimator << ": " << trials << " trials, " << diverged
-      << " diverged, mean ATE " << ate_mean << " m, average NEES " << nees_pose_mean
-      << " (6), ||mean sample cov|| " << cov_norm_mean_sample << ", tail " << tail_fraction << " ["
-      << tail_lower << ", " << tail_upper << "]";
+      << " diverged, mean ATE " << text(ate_mean) << " m, average NEES " << text(nees_pose_mean)
+      << " (6), ||mean sample cov|| " << text(cov_norm_mean_sample) << ", tail "
+      << text(tail_fraction) << " [" << text(tail_lower) << ", " << text(tail_upper) << "]";
   return out.str();
 }
 
@@ -244,9 +254,8 @@ std::vector<SettingSummary> WriteResultFiles(const std::string& dir, const Manif
 
 std::string EstimatorTiming::BriefReport() const {
   std::ostringstream out;
-  out.precision(3);
-  out << estimator << ": " << trials << " trials, median " << median_trial_s << " s per trial, "
-      << median_frame_ms << " ms per frame";
+  out << estimator << ": " << trials << " trials, median " << Brief(median_trial_s, 3)
+      << " s per trial, " << Brief(median_frame_ms, 3) << " ms per frame";
   return out.str();
 }
 

@@ -498,8 +498,12 @@ TEST(Hardening, ANonFiniteCovarianceIsWrittenAsEmptyFieldsAtTheFrameWhereItDiver
     }
   }
   // The same divergence in a sweep: trials.csv and summary.csv hold the reason, the frames and
-  // empty metrics, never nan or inf.
-  const std::string dir = FinishedSweep("nonfinite_cov_sweep", huge);
+  // empty metrics, never nan or inf, and the summary lines on the terminal say "-" for them.
+  const std::string dir = TempPath("nonfinite_cov_sweep");
+  const RunResult sweep = RunViomc(kSmall + huge + " --out " + dir);
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  EXPECT_FALSE(std::regex_search(sweep.out, std::regex("\\b(nan|inf)\\b"))) << sweep.out;
+  EXPECT_NE(sweep.out.find("mean ATE - m"), std::string::npos) << sweep.out;
   const std::string trials = ReadText(dir + "/trials.csv");
   EXPECT_FALSE(HoldsNonFinite(trials)) << trials;
   EXPECT_FALSE(HoldsNonFinite(ReadText(dir + "/summary.csv")));
