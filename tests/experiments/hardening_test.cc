@@ -218,8 +218,8 @@ TEST(Hardening, ConcurrentSweepsCreatingOneNewFolderRunOnce) {
   // each builds it in its own staging folder and the second to rename its staging folder into
   // place is refused (before: exit 1, "cannot move ... Directory not empty"); one that starts
   // after the other created the folder is told it holds another sweep. Both find it missing in
-  // about 1 try of 4 (measured: 7 of 30), so 30 tries of a 0.5 s sweep (~12 s) all but surely
-  // (0.77^30 = 4e-4) see it at least once.
+  // about 1 try of 4 (measured: 7 and 9 of 30), so 30 tries of a 0.5 s sweep (~12 s) all but
+  // surely (0.75^30 = 2e-4) see it at least once.
   const std::string sweep = ReplaceFirst(kSmall, "--duration 2", "--duration 0.5");
   const std::string expected =
       ReadText(FinishedSweepOf(sweep, "new_race_reference") + "/trials.csv");
