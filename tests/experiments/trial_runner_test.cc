@@ -81,7 +81,8 @@ TEST(TrialRunner, ADivergedTrialEndsAtTheFrameWhereItDiverged) {
   // The frame of a divergence is what trials.csv's `frames` says (docs/design.md 7.3): the
   // record holds every frame up to and including the first whose check failed, and no more, so
   // that frame is number frames - 1. A 1 cm threshold is crossed within a few seconds by the
-  // default EKF at 1 px (its error grows from the 1 mm prior), well before the 4 s trial ends.
+  // default EKF at 1 px (its error grows from the 1 mm prior), well before the 4 s trial ends
+  // (measured: at frame 68 of 101, 10.7 mm; the seed is fixed, so this is the same every run).
   simulation::WorldOptions world_options;
   world_options.trajectory.duration_s = 4.0;
   const simulation::World world = simulation::MakeWorld(world_options);
