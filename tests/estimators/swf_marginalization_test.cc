@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 
 #include "core/so3.h"
 #include "estimators/factors/normal_equations.h"
@@ -242,12 +243,39 @@ Eigen::MatrixXd NullSpace(const PriorFactor& prior, const Scene& scene) {
   return N;
 }
 
-/// The largest information of the prior along a direction of span(N), relative to its largest
-/// eigenvalue, both in Jacobi-scaled coordinates (so position, rotation, velocity and inverse
-/// depth are comparable).
-double InformationAlong(const PriorFactor& prior, const Eigen::MatrixXd& N) {
+/// The Jacobi scaling of the whole window's information (every factor, prior included, at the
+/// current values), 1/sqrt(H_ii) per tangent dimension, by variable. Every variable of the
+/// window is well observed by it, unlike by a prior alone: a landmark anchored in the state
+/// that leaves has only bearing information in the new prior, its inverse-depth diagonal is
+/// rounding noise (1e-34-1e-28 here, or exactly 0, as rounding falls), and scaling by that
+/// noise would make any measure in scaled units rounding noise as well.
+std::map<const double*, Eigen::VectorXd> WindowScaling(Window& window) {
+  const std::vector<Variable> v = WindowVariables(window);
+  NormalEquations all;
+  EXPECT_TRUE(factors::BuildNormalEquations(window.AllFactors(), v, {}, &all));
+  const Eigen::VectorXd d = factors::JacobiScaling(all.H);
+  std::map<const double*, Eigen::VectorXd> by_variable;
+  int offset = 0;
+  for (const Variable& x : v) {
+    by_variable[x.values] = d.segment(offset, x.TangentSize());
+    offset += x.TangentSize();
+  }
+  return by_variable;
+}
+
+/// The largest information of the prior along a direction of span(N), relative to the prior's
+/// largest eigenvalue, both in the units `scaling` gives each variable (WindowScaling, taken
+/// before the prior was made), in which position, rotation, velocity and inverse depth are
+/// comparable.
+double InformationAlong(const PriorFactor& prior, const Eigen::MatrixXd& N,
+                        const std::map<const double*, Eigen::VectorXd>& scaling) {
   const Eigen::MatrixXd H = prior.J().transpose() * prior.J();
-  const Eigen::VectorXd d = factors::JacobiScaling(H);
+  Eigen::VectorXd d(H.rows());
+  int offset = 0;
+  for (const Variable& v : prior.variables()) {
+    d.segment(offset, v.TangentSize()) = scaling.at(v.values);
+    offset += v.TangentSize();
+  }
   const Eigen::MatrixXd Hs = d.asDiagonal() * H * d.asDiagonal();
   const Eigen::MatrixXd Ns = d.cwiseInverse().asDiagonal() * N;
   // Orthonormal basis Q of span(Ns); the largest eigenvalue of Q^T Hs Q.
@@ -262,14 +290,28 @@ TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAnd
   // The start prior has no information along global position and yaw (its information is
   // projected off the null space N0 of state 0). Every factor is invariant under a global
   // translation and a rotation about gravity, so its Jacobians at one point x annihilate N(x);
-  // state 0 is marginalized, then every value moves (as a solve would move it, ~1 cm / 10 mrad)
-  // and state 1 is marginalized. With first-estimate Jacobians every factor entering the
-  // second prior is linearized at the first prior's x0 for the variables in it, so the prior's
-  // information along N(x0) is zero up to rounding: the Schur complement subtracts terms of the
-  // IMU factors' size (~1e12) to leave the prior's (~1e4), so its relative error is ~1e-16 x 1e8
-  // = 1e-8 (3e-8 here); the bound is 1e-6 of the largest scaled eigenvalue. Linearized at the moved
-  // values instead, the pieces' null spaces disagree and it gains information along N: the test
-  // requires that to show (> 1e-5; 5e-5 here), so that it can tell the two apart.
+  // state 0 is marginalized, then every value moves (10 cm and 0.1 rad per pose, 10 % of the
+  // inverse depth: a rough start's solve) and state 1 is marginalized. With first-estimate
+  // Jacobians every factor entering the second prior is linearized at the first prior's x0 for
+  // the variables in it, so the prior's information along N(x0) is zero up to rounding.
+  //
+  // Rounding's bound, in the window's Jacobi-scaled units (WindowScaling): the Schur complement
+  // subtracts terms as large as the window's information (|H_ij| <= sqrt(H_ii H_jj), here up to
+  // the IMU factors' 2.4e12 on a yaw whose prior keeps 1.5e2), each entry of H* is a sum of
+  // n ~ 70 products, so its error is at most ~n u sqrt(H_ii H_jj), u = 1.1e-16: ~1e-14 once
+  // scaled. PriorFactor::FromNormalEquations' eigen-decomposition adds ~u times its largest
+  // eigenvalue. Against the prior's largest scaled eigenvalue (~0.5: a bearing the prior holds
+  // as well as the window) that is ~2e-14; measured 3e-15 (-O3). The bound is 1e-12, 50 times
+  // the estimate. (Scaled by the prior's own diagonal instead, as this test did first, the
+  // same rounding read 3.6e-8 at -O3 and 4.6e-6 in the -O2 sanitizer build: u x 2.4e12 / 1.5e2
+  // = 2e-6 on the yaw, and the landmarks' inverse depths, unobserved by the prior, were scaled
+  // by rounding noise.)
+  //
+  // Linearized at the moved values instead, the pieces' null spaces disagree and the prior
+  // gains information along N, of second order in the move (measured 1.1e-11, 9.3e-11,
+  // 8.3e-10 for moves 1, 3 and 10 times these): the test requires > 1e-10 (100 times the
+  // bound, 8 times under the measured gain), so that it tells the two apart far above rounding.
+  constexpr double kMove = 10.0;  // the move, in units of ~1 cm / 10 mrad / 1 % (the comment)
   Eigen::Matrix<double, 15, 15> H0 = DiagonalPrior();
   {
     Scene probe(H0);
@@ -286,33 +328,40 @@ TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAnd
                                             N0 * (N0.transpose() * N0).inverse() * N0.transpose();
     H0 = P * H0 * P;
   }
-  double gained[2];
+  double first[2], gained[2];
   for (const bool fej : {true, false}) {
     Scene scene(H0);
+    std::map<const double*, Eigen::VectorXd> scaling = WindowScaling(scene.window);
     scene.MarginalizeOldest(fej);
-    EXPECT_LT(InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene)),
-              1e-6);  // one linearization point so far, either way
+    // One linearization point so far, either way.
+    first[fej ? 0 : 1] =
+        InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene), scaling);
     int k = 0;
     for (const auto& s : scene.window.states()) {
       factors::PoseManifold().Plus(
           std::vector<double>(s->pose, s->pose + 7).data(),
-          Eigen::Matrix<double, 6, 1>(0.01 * std::sin(k + 1.0), 0.01 * std::cos(k + 2.0),
-                                      0.01 * std::sin(3.0 * k), 0.01 * std::cos(k), 0.01, -0.01)
+          Eigen::Matrix<double, 6, 1>(kMove * 0.01 * std::sin(k + 1.0),
+                                      kMove * 0.01 * std::cos(k + 2.0),
+                                      kMove * 0.01 * std::sin(3.0 * k), kMove * 0.01 * std::cos(k),
+                                      kMove * 0.01, -kMove * 0.01)
               .data(),
           s->pose);
-      s->motion[0] += 0.01 * std::sin(2.0 * k);
+      s->motion[0] += kMove * 0.01 * std::sin(2.0 * k);
       ++k;
     }
     for (const auto& [track, l] : scene.window.landmarks()) {
-      l->inverse_depth[0] += 2e-3 * std::sin(1.0 * track);
-      l->inverse_depth[2] *= 1.01;
+      l->inverse_depth[0] += kMove * 2e-3 * std::sin(1.0 * track);
+      l->inverse_depth[2] *= 1.0 + kMove * 0.01;
     }
+    scaling = WindowScaling(scene.window);
     scene.MarginalizeOldest(fej);
     gained[fej ? 0 : 1] =
-        InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene));
+        InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene), scaling);
   }
-  EXPECT_LT(gained[0], 1e-6) << "with first estimates";
-  EXPECT_GT(gained[1], 1e-5) << "at the moved values";
+  EXPECT_LT(first[0], 1e-12) << "one linearization point, with first estimates";
+  EXPECT_LT(first[1], 1e-12) << "one linearization point, at the current values";
+  EXPECT_LT(gained[0], 1e-12) << "with first estimates";
+  EXPECT_GT(gained[1], 1e-10) << "at the moved values";
 }
 
 }  // namespace
