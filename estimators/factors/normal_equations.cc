@@ -115,6 +115,16 @@ void PoseTangentJacobian(int m, const double* ambient, const double* pose, doubl
   }
 }
 
+/// Whether a factor is accumulated by one product (BuildNormalEquations): every block it reads
+/// is dense and there are more than the default smoother's prior can read (two blocks for each
+/// of at most K - 1 = 9 kept states, and a margin), so that the default's products, and with
+/// them its bits, stay as they were.
+bool AllDenseAndMany(const std::vector<int>& where) {
+  constexpr size_t kManyBlocks = 24;
+  if (where.size() <= kManyBlocks) return false;
+  return std::all_of(where.begin(), where.end(), [](int w) { return w > 0; });
+}
+
 }  // namespace
 
 bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vector<Variable>& dense,
@@ -147,6 +157,7 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
   std::vector<double*> jacobian_ptrs;
   std::vector<int> where, tangent_offset;
   std::vector<const Variable*> var;
+  Eigen::MatrixXd whole;  // a many-block factor's J^T W J (upper triangle)
   using ColMap = Eigen::Map<Eigen::MatrixXd>;
   for (const FactorRef& f : factors) {
     const int m = f.cost->num_residuals();
@@ -198,6 +209,34 @@ bool BuildNormalEquations(const std::vector<FactorRef>& factors, const std::vect
       } else {
         ColMap(T, m, sizes[k]) = Eigen::Map<const RowMajor>(jacobian_ptrs[k], m, sizes[k]);
       }
+    }
+    if (AllDenseAndMany(where)) {
+      // One product for the whole factor (the prior with landmarks in it: ~100 blocks of 3
+      // and a few hundred rows), then scattered: the per-pair products below would make
+      // n^2 / 2 small dynamic-size products of m rows each, the same flops at a fraction of
+      // the speed (session 8: 25 % of a landmarks-in-prior trial's CPU went there).
+      const Eigen::Index cols = static_cast<Eigen::Index>(tangent_size) / m;
+      const Eigen::Map<const Eigen::MatrixXd> T(tangent.data(), m, cols);
+      whole.setZero(cols, cols);
+      whole.selfadjointView<Eigen::Upper>().rankUpdate(T.transpose(), weight);
+      const Eigen::VectorXd g = weight * (T.transpose() * r);
+      for (size_t k = 0; k < n; ++k) {
+        const int tk = var[k]->TangentSize(), ok = out->offsets[where[k] - 1];
+        const int ck = tangent_offset[k] / m;
+        out->b.segment(ok, tk) += g.segment(ck, tk);
+        for (size_t l = 0; l < n; ++l) {
+          const int tl = var[l]->TangentSize(), ol = out->offsets[where[l] - 1];
+          if (ol < ok) continue;
+          const int cl = tangent_offset[l] / m;
+          // `whole` holds its upper triangle: block (ck, cl) there, or the mirror of (cl, ck).
+          if (cl >= ck) {
+            out->H.block(ok, ol, tk, tl) += whole.block(ck, cl, tk, tl);
+          } else {
+            out->H.block(ok, ol, tk, tl) += whole.block(cl, ck, tl, tk).transpose();
+          }
+        }
+      }
+      continue;
     }
     for (size_t k = 0; k < n; ++k) {
       if (!where[k]) continue;

@@ -282,5 +282,52 @@ TEST(Marginalization, WindowWithPriorGivesTheBatchNewestState) {
               position, velocity);
 }
 
+TEST(NormalEquations, AManyBlockFactorGivesTheSameEquationsByOneProduct) {
+  // A prior over 2 poses, 2 motions and 30 landmarks (34 blocks: more than the 24 above which
+  // BuildNormalEquations forms J^T J by one product) away from its x0. With one pose left out
+  // of the variables (a fixed block) the same factor is accumulated pair by pair, and the
+  // equations over the other blocks are the same sub-block: both sum the same m = 120 products
+  // per entry, so they agree to rounding, 1e-12 of the largest entry.
+  constexpr int kPriorLandmarks = 30;
+  core::RandomStream rng(5);
+  double poses[2][7], motions[2][9], points[kPriorLandmarks][3];
+  std::vector<Variable> variables;
+  for (int i = 0; i < 2; ++i) {
+    SetPose(core::Exp(Vec3(0.1 * i, 0.2, -0.3)), Vec3(i, 2.0, 0.5), poses[i]);
+    for (double& x : motions[i]) x = rng.Normal();
+    variables.push_back({poses[i], 7, true});
+    variables.push_back({motions[i], 9, false});
+  }
+  for (auto& p : points) {
+    for (double& x : p) x = rng.Normal();
+    variables.push_back({p, 3, false});
+  }
+  const int dim = 2 * (6 + 9) + 3 * kPriorLandmarks;
+  Eigen::MatrixXd J(120, dim);
+  Eigen::VectorXd r0(120);
+  for (Eigen::Index i = 0; i < J.size(); ++i) J.data()[i] = rng.Normal();
+  for (Eigen::Index i = 0; i < r0.size(); ++i) r0(i) = rng.Normal();
+  PriorFactor prior(variables, J, r0);
+  // Off x0, so that the pose columns carry the right Jacobian's correction and r != r0.
+  SetPose(GetPose(poses[1]).R * core::Exp(Vec3(0.05, -0.02, 0.03)), Vec3(1.1, 2.0, 0.4), poses[1]);
+  for (auto& p : points) p[1] += 0.1;
+  const std::vector<FactorRef> factors = {{&prior, nullptr, prior.Blocks()}};
+  // The equations' order is the factor's reversed, so that blocks above the diagonal there are
+  // below it in the factor's J^T J.
+  const std::vector<Variable> order(variables.rbegin(), variables.rend());
+  NormalEquations whole, pairwise;
+  ASSERT_TRUE(BuildNormalEquations(factors, order, {}, &whole));
+  const std::vector<Variable> fewer(order.begin(), order.end() - 1);  // pose 0 fixed
+  ASSERT_TRUE(BuildNormalEquations(factors, fewer, {}, &pairwise));
+  const int n = pairwise.Dim();
+  ASSERT_EQ(n, dim - 6);
+  const double scale = whole.H.cwiseAbs().maxCoeff();
+  EXPECT_GT(scale, 1.0);
+  EXPECT_LT((whole.H.topLeftCorner(n, n) - pairwise.H).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_LT((whole.b.head(n) - pairwise.b).cwiseAbs().maxCoeff(),
+            1e-12 * whole.b.cwiseAbs().maxCoeff());
+  EXPECT_EQ(whole.H, whole.H.transpose());
+}
+
 }  // namespace
 }  // namespace viomc::estimators::factors
