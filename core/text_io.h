@@ -24,6 +24,23 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 /// Reads a whole file; throws InvalidInput("PATH: cannot read") when it cannot be opened.
 std::string ReadFile(const std::string& path);
 
+/// Calls visit(line, line_number) for every line of text after a leading UTF-8 BOM, the line
+/// without its '\n' and a trailing '\r', numbered from 1; stops when visit returns false.
+template <class Visit>
+void ForEachLine(std::string_view text, Visit visit) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  size_t start = 0;
+  int line_number = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    start = end + 1;
+    if (!visit(line, ++line_number)) return;
+  }
+}
+
 /// Splits a line at `separator` (',' for CSV) or, when separator is 0, at runs of white space.
 std::vector<std::string_view> SplitFields(std::string_view line, char separator);
 

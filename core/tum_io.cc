@@ -13,23 +13,6 @@ namespace {
 /// The largest position coordinate a TUM file may hold, m.
 constexpr double kMaxCoordinateM = 1e9;
 
-/// Calls visit(line, line_number) for every line of text after a leading BOM.
-template <class Visit>
-void ForEachLine(const std::string& text, Visit visit) {
-  std::string_view all(text);
-  if (all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);
-  size_t start = 0;
-  int line_number = 0;
-  while (start < all.size()) {
-    size_t end = all.find('\n', start);
-    if (end == std::string_view::npos) end = all.size();
-    std::string_view line = all.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    start = end + 1;
-    if (!visit(line, ++line_number)) return;
-  }
-}
-
 }  // namespace
 
 std::string FormatTum(const std::vector<StampedPose>& poses) {

@@ -4,6 +4,7 @@ add_library(viomc_simulation
   point_cloud.cc
   pose_spline.cc
   scenario.cc
+  scenario_folder.cc
   scenario_io.cc
   tracker.cc
   trajectory.cc

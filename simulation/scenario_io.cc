@@ -42,6 +42,19 @@ std::string GroundTruthCsv(const std::vector<core::NavState>& truth) {
   return out;
 }
 
+std::string ExactGroundTruthCsv(const std::vector<core::NavState>& truth) {
+  std::string out = std::string(kExactGroundTruthHeader) + "\n";
+  out.reserve(truth.size() * 460);
+  for (const core::NavState& x : truth) {
+    const core::Mat3& R = x.R_sb;
+    AppendRow(&out, x.t_ns,
+              {x.T_sb.x(), x.T_sb.y(), x.T_sb.z(), R(0, 0),   R(0, 1),   R(0, 2),    R(1, 0),
+               R(1, 1),    R(1, 2),    R(2, 0),    R(2, 1),   R(2, 2),   x.V_sb.x(), x.V_sb.y(),
+               x.V_sb.z(), x.b_g.x(),  x.b_g.y(),  x.b_g.z(), x.b_a.x(), x.b_a.y(),  x.b_a.z()});
+  }
+  return out;
+}
+
 std::string ImuCsv(const std::vector<core::ImuSample>& samples) {
   std::string out = "timestamp_ns,w_x,w_y,w_z,a_x,a_y,a_z\n";
   out.reserve(samples.size() * 130);
@@ -132,6 +145,7 @@ void WriteScenario(const std::string& dir, const World& world, const TrialData& 
   for (const auto& x : truth) poses.push_back({core::ToSeconds(x.t_ns), {x.R_sb, x.T_sb}});
   core::WriteFileAtomic(dir + "/groundtruth.tum", core::FormatTum(poses));
   core::WriteFileAtomic(dir + "/groundtruth.csv", GroundTruthCsv(truth));
+  core::WriteFileAtomic(dir + "/groundtruth_exact.csv", ExactGroundTruthCsv(truth));
   core::WriteFileAtomic(dir + "/imu.csv", ImuCsv(trial.imu.samples));
   core::WriteFileAtomic(dir + "/tracks.csv", TracksCsv(trial.frames));
   core::WriteFileAtomic(dir + "/points.csv", PointsCsv(world.points));
