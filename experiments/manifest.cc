@@ -92,6 +92,7 @@ std::string Manifest::ToJson() const {
   j["world_seed"] = world_seed;
   j["shard"] = shard;
   j["num_shards"] = num_shards;
+  if (!scenario.empty()) j["scenario"] = scenario;  // absent for a simulated world
   j["stats_fixed_point"] = "integers in units of 2^-72";
   nlohmann::ordered_json config = nlohmann::ordered_json::object();
   for (const auto& [key, value] : configuration) config[key] = value;
@@ -129,6 +130,7 @@ Manifest Manifest::FromJson(const std::string& text, const std::string& where) {
     m.world_seed = SeedAt(j, "world_seed", where);
     m.num_shards = static_cast<int>(IntegerAt(j, "num_shards", 1, 1000000, where));
     m.shard = static_cast<int>(IntegerAt(j, "shard", 0, m.num_shards - 1, where));
+    if (j.contains("scenario")) m.scenario = j.at("scenario").get<std::string>();
     for (const auto& [key, value] : j.at("configuration").items()) {
       m.configuration[key] = value.get<std::string>();
     }

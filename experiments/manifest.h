@@ -23,6 +23,10 @@ struct Manifest {
   int trials = 0;
   uint64_t seed = 0, world_seed = 0;
   int shard = 0, num_shards = 1;
+  /// The --scenario folder the sweep ran on ("" for a simulated world); information only: its
+  /// files are compared through configuration["scenario-checksum"], so that a copy elsewhere (a
+  /// shard on another machine) still resumes and merges.
+  std::string scenario;
 
   /// manifest.json text (deterministic).
   std::string ToJson() const;

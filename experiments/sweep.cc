@@ -394,6 +394,12 @@ Plan MakePlan(const SweepOptions& options) {
   m.configuration["world-seed"] = std::to_string(options.world.world_seed);
   m.configuration["duration"] = Num(options.world.trajectory.duration_s);
   m.configuration["assumed-sigma-scale"] = Num(options.assumed_sigma_scale);
+  if (options.scenario) {
+    m.scenario = options.scenario_dir;
+    m.configuration["scenario-checksum"] = options.scenario->checksum;
+    m.configuration["scenario-truth"] =
+        options.scenario->has_truth ? options.scenario->truth_file : "none";
+  }
   m.settings = plan.preset.settings;
   m.estimators = plan.estimators;
   m.trials = plan.trials;
@@ -486,8 +492,9 @@ SweepResult RunSweep(const std::string& out_dir, const SweepOptions& options) {
   result.units_total = static_cast<int>(units.size());
   result.units_before = result.units_total - static_cast<int>(pending.size());
 
-  const simulation::World world =
-      pending.empty() ? simulation::World() : simulation::MakeWorld(options.world);
+  simulation::World simulated;
+  if (!pending.empty() && !options.scenario) simulated = simulation::MakeWorld(options.world);
+  const simulation::World& world = options.scenario ? options.scenario->world : simulated;
   Progress progress(options.progress, result.units_total, result.units_before,
                     static_cast<int>(plan.estimators.size()));
   UnitPool pool(world, options, plan, out_dir, std::move(pending));

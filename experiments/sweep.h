@@ -29,6 +29,7 @@
 #include "experiments/result_files.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
+#include "simulation/scenario_folder.h"
 
 namespace viomc::experiments {
 
@@ -59,6 +60,11 @@ struct SweepOptions {
   double assumed_sigma_scale = 1.0;
   ProgressMode progress = ProgressMode::kAuto;
   simulation::WorldOptions world;  ///< duration already resolved (see PresetDuration)
+  /// --scenario: the world read from a scenario folder, run on instead of simulating `world`
+  /// (whose options should then be the folder's, world.options); null for a simulated world.
+  /// Not owned. Its checksum enters the configuration as "scenario-checksum".
+  const simulation::ScenarioFolder* scenario = nullptr;
+  std::string scenario_dir;        ///< the folder of `scenario`, recorded in the manifest
   simulation::TrialOptions trial;  ///< IMU noise; the corruption comes from each setting
   estimators::EstimatorOptions estimator;
   RunOptions run;

@@ -182,6 +182,13 @@ TrialMetrics ComputeMetrics(const TrialRecord& record) {
       m.scale_factor = m.nees_pose_mean = m.nees_state_mean = m.nees_pose_in_band = nan;
   m.nees_roll_pitch_mean = m.nees_yaw_mean = m.nees_position_mean = m.nees_velocity_mean = nan;
   if (record.estimates.size() < 3) return m;
+  // A scenario folder without ground truth (simulation/scenario_folder.h): no metric at all.
+  for (const core::NavState& x : record.truth) {
+    if (!x.T_sb.allFinite() || !x.R_sb.allFinite()) {
+      m.final_position_error_m = nan;
+      return m;
+    }
+  }
   m.final_position_error_m = (record.estimates.back().x.T_sb - record.truth.back().T_sb).norm();
   const bool finite =
       record.divergence == Divergence::kNone || record.divergence == Divergence::kPositionError;

@@ -72,7 +72,8 @@ TrialRecord RunTrial(const simulation::World& world, const simulation::TrialData
 estimators::SensorModel SensorsFor(const simulation::WorldOptions& world,
                                    const simulation::TrialOptions& trial, double assumed_sigma_px);
 
-/// Computes the metrics of a trial record (NaN where a diverged record has too few frames).
+/// Computes the metrics of a trial record (NaN where a diverged record has too few frames, and
+/// every accuracy and NEES metric NaN when the truth is unknown: a scenario without ground truth).
 TrialMetrics ComputeMetrics(const TrialRecord& record);
 
 }  // namespace viomc::experiments

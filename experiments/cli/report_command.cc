@@ -49,6 +49,7 @@
 #include "experiments/cli/command_line.h"
 #include "experiments/cli/scenario_options.h"
 #include "experiments/result_files.h"
+#include "simulation/scenario_folder.h"
 #include "simulation/trajectory.h"
 
 #ifndef VIOMC_REPORT_SCRIPT
@@ -118,6 +119,9 @@ simulation::TrajectoryOptions SweepTrajectory(const Manifest& manifest, uint64_t
   return world.trajectory;
 }
 
+std::vector<simulation::TrajectorySample> SweepSamples(const Manifest& manifest,
+                                                       uint64_t* world_seed);
+
 /// The manifest of `dir`, or InvalidInput when `dir` is not a sweep folder.
 Manifest ReadManifest(const std::string& dir) {
   std::error_code ec;
@@ -133,18 +137,58 @@ Manifest ReadManifest(const std::string& dir) {
   } catch (const core::InvalidInput& e) {
     throw core::InvalidInput(path + ": configuration: " + e.what());
   }
+  if (!manifest.scenario.empty()) {  // the scenario folder too, before any work
+    uint64_t world_seed = 0;
+    SweepSamples(manifest, &world_seed);
+  }
   return manifest;
 }
 
 json Vec3Json(const core::Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+/// The trajectory of the sweep's world: simulated again from the manifest's world options, or
+/// the ground truth and true IMU of its --scenario folder (refused when the folder is gone, has
+/// changed since the sweep, or holds no ground truth).
+std::vector<simulation::TrajectorySample> SweepSamples(const Manifest& manifest,
+                                                       uint64_t* world_seed) {
+  const simulation::TrajectoryOptions options = SweepTrajectory(manifest, world_seed);
+  if (manifest.scenario.empty()) {
+    // The same stream MakeWorld draws the trajectory from (simulation/scenario.cc).
+    core::RandomStream rng(*world_seed, "trajectory");
+    return simulation::SimulateTrajectory(options, &rng);
+  }
+  const std::string& dir = manifest.scenario;
+  simulation::ScenarioFolder scenario;
+  try {
+    scenario = simulation::ReadScenarioFolder(dir);
+  } catch (const core::InvalidInput& e) {
+    throw core::InvalidInput("--in: the sweep ran on the scenario folder " + dir +
+                             ", which cannot be read now: " + e.what());
+  }
+  const auto it = manifest.configuration.find("scenario-checksum");
+  if (it == manifest.configuration.end() || it->second != scenario.checksum) {
+    throw core::InvalidInput("--in: the scenario folder " + dir +
+                             " has changed since the sweep (checksum " + scenario.checksum +
+                             ", the manifest's " +
+                             (it == manifest.configuration.end() ? "none" : it->second) + ")");
+  }
+  if (!scenario.has_truth) {
+    throw core::InvalidInput("--in: the sweep ran on " + dir +
+                             ", which has no ground truth: it has no metrics to report");
+  }
+  const core::Vec3 gravity = scenario.world.options.gravity_s();
+  for (simulation::TrajectorySample& s : scenario.world.trajectory) {
+    // The inputs the report plots: alpha_b = R_sb^T alpha_s = accel_b + R_sb^T g, omega_b.
+    s.alpha_s = s.R_sb * s.accel_b + gravity;
+    s.omega_s = s.R_sb * s.gyro_b;
+  }
+  return scenario.world.trajectory;
+}
+
 /// The ground-truth path and the body-frame inputs, thinned to about `points` samples.
 json TrajectoryJson(const Manifest& manifest, int points) {
   uint64_t world_seed = 0;
-  const simulation::TrajectoryOptions options = SweepTrajectory(manifest, &world_seed);
-  // The same stream MakeWorld draws the trajectory from (simulation/scenario.cc).
-  core::RandomStream rng(world_seed, "trajectory");
-  const auto samples = simulation::SimulateTrajectory(options, &rng);
+  const auto samples = SweepSamples(manifest, &world_seed);
   const size_t step = std::max<size_t>(1, samples.size() / points);
   json t = json::array(), T = json::array(), accel = json::array(), omega = json::array();
   for (size_t k = 0; k < samples.size(); k += step) {
@@ -154,13 +198,17 @@ json TrajectoryJson(const Manifest& manifest, int points) {
     accel.push_back(Vec3Json(s.R_sb.transpose() * s.alpha_s));
     omega.push_back(Vec3Json(s.R_sb.transpose() * s.omega_s));
   }
-  return {{"world_seed", world_seed},
-          {"duration_s", options.duration_s},
-          {"path_length_m", simulation::PathLength(samples)},
-          {"t", t},
-          {"T_sb", T},
-          {"alpha_b", accel},
-          {"omega_b", omega}};
+  json out = {
+      {"world_seed", world_seed},
+      {"duration_s", manifest.scenario.empty() ? SweepTrajectory(manifest, &world_seed).duration_s
+                                               : core::ToSeconds(samples.back().t_ns)},
+      {"path_length_m", simulation::PathLength(samples)},
+      {"t", t},
+      {"T_sb", T},
+      {"alpha_b", accel},
+      {"omega_b", omega}};
+  if (!manifest.scenario.empty()) out["scenario"] = manifest.scenario;
+  return out;
 }
 
 /// Per-frame series of one setting and estimator: covariance norm, average NEES and bands.

@@ -1,6 +1,7 @@
 /// `viomc run`: one trial of one estimator, its trajectory and metrics.
 #include <Eigen/Geometry>
 #include <iostream>
+#include <optional>
 
 #include "core/option_table.h"
 #include "core/text_io.h"
@@ -74,7 +75,7 @@ int RunRun(const std::vector<std::string>& args) {
   simulation::TrialOptions trial_options;
   estimators::EstimatorOptions estimator_options;
   RunOptions run;
-  std::string out_dir, world_seed, seed, estimator = "ekf";
+  std::string out_dir, world_seed, seed, estimator = "ekf", scenario_dir;
   std::vector<std::string> variant_texts;
   double assumed_sigma_px = 1.0;
   po::options_description desc("viomc run");
@@ -89,13 +90,15 @@ int RunRun(const std::vector<std::string>& args) {
   add("seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)");
   add("assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
       "pixel noise std the estimator assumes, px");
+  AddScenarioOption(&desc, &scenario_dir);
   AddWorldOptions(&desc, &world_options, &world_seed);
   AddTrialOptions(&desc, &trial_options);
   AddRunOptions(&desc, &run);
   AddEstimatorOptions(&desc, &estimator_options);
   po::variables_map vm;
   if (!ParseCommandLine(args,
-                        "usage: viomc run --estimator ekf --out DIR [--world-seed S --seed N "
+                        "usage: viomc run --estimator ekf --out DIR [--scenario DIR | "
+                        "--world-seed S] [--seed N "
                         "--sigma-px P --drift-px B --attribution ETA --assumed-sigma-px Q "
                         "--ekf.max-features 60 ...]",
                         desc, &vm)) {
@@ -103,6 +106,10 @@ int RunRun(const std::vector<std::string>& args) {
   }
   Require(!out_dir.empty(), "out", "is required");
   FinishWorldOptions(world_seed, &world_options);
+  std::optional<simulation::ScenarioFolder> scenario;
+  if (!scenario_dir.empty()) {
+    scenario = LoadScenario(scenario_dir, vm, &world_options, &trial_options);
+  }
   FinishTrialOptions(trial_options);
   FinishEstimatorOptions(estimator_options, run);
   simulation::TrialKey key;
@@ -119,7 +126,9 @@ int RunRun(const std::vector<std::string>& args) {
   estimators::MakeEstimator(variant.base, sensors, options);
   OutputFolder out(out_dir, "out");
 
-  const simulation::World world = simulation::MakeWorld(world_options);
+  simulation::World simulated;
+  if (!scenario) simulated = simulation::MakeWorld(world_options);
+  const simulation::World& world = scenario ? scenario->world : simulated;
   const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, key);
   const TrialRecord record = RunTrial(world, trial, variant.base, sensors, options, run);
   const TrialMetrics metrics = ComputeMetrics(record);
@@ -136,11 +145,14 @@ int RunRun(const std::vector<std::string>& args) {
     core::WriteFileAtomic(out.staging() + "/solver.csv", SolverCsv(record));
   }
   out.Commit();
-  std::cout << estimator << " on world " << world_options.world_seed << ", trial seed " << key.seed
-            << " (sigma_px " << trial_options.corruption.sigma_px << ", drift "
-            << trial_options.corruption.drift_px << ", attribution "
+  std::cout << estimator << " on "
+            << (scenario ? "scenario " + scenario_dir
+                         : "world " + std::to_string(world_options.world_seed))
+            << ", trial seed " << key.seed << " (sigma_px " << trial_options.corruption.sigma_px
+            << ", drift " << trial_options.corruption.drift_px << ", attribution "
             << trial_options.corruption.attribution << ", assumed " << assumed_sigma_px << ")\n"
-            << metrics.BriefReport() << "written to " << out_dir << "\n";
+            << (scenario ? NoTruthNote(*scenario, scenario_dir) : "") << metrics.BriefReport()
+            << "written to " << out_dir << "\n";
   return 0;
 }
 

@@ -2,6 +2,10 @@
 
 #include <cctype>
 #include <charconv>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include "core/errors.h"
 
@@ -41,6 +45,46 @@ void FinishWorldOptions(const std::string& world_seed_text, simulation::WorldOpt
 void FinishTrialOptions(const simulation::TrialOptions& trial) {
   std::string why;
   if (!trial.IsValid(&why)) throw core::InvalidInput("--" + why);
+}
+
+void AddScenarioOption(po::options_description* desc, std::string* scenario_dir) {
+  desc->add_options()("scenario", po::value(scenario_dir),
+                      "run on this scenario folder instead of a simulated world: imu.csv (the "
+                      "true IMU, 400 Hz), tracks.csv (noise-free tracks the corruptions act on), "
+                      "camera.yaml, imu.yaml, groundtruth_exact.csv or groundtruth.csv, else "
+                      "start.csv (no metrics); as `viomc simulate --noise-free` writes it");
+}
+
+simulation::ScenarioFolder LoadScenario(const std::string& dir, const po::variables_map& vm,
+                                        simulation::WorldOptions* world,
+                                        simulation::TrialOptions* trial) {
+  std::vector<std::string> names = {"world-seed"};
+  simulation::WorldOptions::ForEachTable(*world, [&](const auto& part) {
+    for (const auto& option : std::decay_t<decltype(part)>::Table()) names.push_back(option.name);
+  });
+  for (const std::string& name : names) {
+    if (vm.count(name) && !vm[name].defaulted()) {
+      throw core::InvalidInput("--" + name +
+                               ": describes the simulated world; not with --scenario (the "
+                               "folder's files fix the world)");
+    }
+  }
+  simulation::ScenarioFolder scenario = simulation::ReadScenarioFolder(dir);
+  *world = scenario.world.options;
+  for (const auto& option : core::ImuNoiseDensities::Table()) {
+    if (vm.count(option.name) && !vm[option.name].defaulted()) continue;  // given: it wins
+    if (const auto* field = std::get_if<double core::ImuNoiseDensities::*>(&option.field)) {
+      trial->imu.*(*field) = scenario.imu.*(*field);
+    }
+  }
+  return scenario;
+}
+
+std::string NoTruthNote(const simulation::ScenarioFolder& scenario, const std::string& dir) {
+  if (scenario.has_truth) return "";
+  return "no ground truth in " + dir +
+         " (start.csv only): estimates are written, every accuracy and NEES metric is left "
+         "empty\n";
 }
 
 }  // namespace viomc::experiments

@@ -6,6 +6,7 @@
 
 #include "experiments/cli/command_line.h"
 #include "simulation/scenario.h"
+#include "simulation/scenario_folder.h"
 
 namespace viomc::experiments {
 
@@ -22,6 +23,21 @@ void FinishWorldOptions(const std::string& world_seed_text, simulation::WorldOpt
 
 /// Validates the trial options; throws core::InvalidInput naming the option.
 void FinishTrialOptions(const simulation::TrialOptions& trial);
+
+/// Adds --scenario DIR (run and sweep).
+void AddScenarioOption(po::options_description* desc, std::string* scenario_dir);
+
+/// Reads the --scenario folder (simulation::ReadScenarioFolder) for run and sweep. The options of
+/// the simulated world (--world-seed, --duration, the trajectory, point and tracker options) are
+/// refused with it, naming the option; the IMU densities not given on the command line are taken
+/// from imu.yaml (*trial), the world's options from the folder (*world). Throws
+/// core::InvalidInput.
+simulation::ScenarioFolder LoadScenario(const std::string& dir, const po::variables_map& vm,
+                                        simulation::WorldOptions* world,
+                                        simulation::TrialOptions* trial);
+
+/// The line run and sweep print for a scenario without ground truth ("" when it has one).
+std::string NoTruthNote(const simulation::ScenarioFolder& scenario, const std::string& dir);
 
 /// Parses a non-negative 64-bit integer seed, or throws InvalidInput("--OPTION: ...").
 uint64_t ParseSeed(const std::string& text, const std::string& option);

@@ -97,6 +97,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   std::string out_dir, world_seed, seed, trajectory_file, trajectory_format = "auto";
   simulation::SplineTrajectoryOptions spline_options;
   double window_s = 2.0, hop_s = 1.0;
+  bool noise_free = false;
   po::options_description desc("viomc simulate");
   auto add = desc.add_options();
   add("out", po::value(&out_dir), "scenario folder to create (must not hold files)");
@@ -105,6 +106,10 @@ int RunSimulate(const std::vector<std::string>& args) {
   add("window", po::value(&window_s)->default_value(window_s),
       "sliding window of the excitation figures, s");
   add("hop", po::value(&hop_s)->default_value(hop_s), "spacing of the windows' starts, s");
+  add("noise-free", po::bool_switch(&noise_free),
+      "write the world's noise-free IMU and tracks (no IMU noise or bias, no corruption), the "
+      "folder `viomc run|sweep --scenario` takes; imu.yaml still holds the densities, the noise "
+      "a trial on the folder adds");
   add("trajectory", po::value(&trajectory_file),
       "pose file (TUM or EuRoC ground-truth CSV) to fly instead of the Brownian trajectory");
   add("trajectory-format", po::value(&trajectory_format)->default_value(trajectory_format),
@@ -122,6 +127,12 @@ int RunSimulate(const std::vector<std::string>& args) {
   Require(!out_dir.empty(), "out", "is required");
   FinishWorldOptions(world_seed, &world_options);
   FinishTrialOptions(trial_options);
+  if (noise_free) {
+    for (const auto& option : simulation::CorruptionOptions::Table()) {
+      Require(vm[option.name].defaulted(), option.name,
+              "corrupts the tracks; --noise-free writes them without corruption");
+    }
+  }
   simulation::TrialKey key;
   key.seed = ParseSeed(seed, "seed");
   std::string why;
@@ -155,14 +166,21 @@ int RunSimulate(const std::vector<std::string>& args) {
   const simulation::World world =
       samples.empty() ? simulation::MakeWorld(world_options)
                       : simulation::MakeWorldOnTrajectory(world_options, std::move(samples));
-  const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, key);
+  simulation::TrialOptions written = trial_options;
+  if (noise_free) {  // zero densities draw nothing: imu.csv is the true IMU bit for bit
+    written.imu = {0.0, 0.0, 0.0, 0.0};
+    written.corruption = {};
+  }
+  const simulation::TrialData trial = simulation::MakeTrial(world, written, key);
   const evaluation::ExcitationReport excitation = evaluation::AnalyzeExcitation(
       evaluation::SignalsFromGroundTruth(simulation::GroundTruth(world, trial.imu)), window_s,
       hop_s);
   simulation::WriteScenario(out.staging(), world, trial, trial_options);
   core::WriteFileAtomic(out.staging() + "/excitation.json", excitation.ToJson());
   out.Commit();
-  std::cout << Summary(world, trial, excitation, trajectory_file) << "scenario written to " << out_dir << "\n";
+  std::cout << Summary(world, trial, excitation, trajectory_file);
+  if (noise_free) std::cout << "noise-free IMU and tracks (what run and sweep --scenario take)\n";
+  std::cout << "scenario written to " << out_dir << "\n";
   return 0;
 }
 

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "core/errors.h"
+#include "core/folders.h"
 #include "core/text_io.h"
 #include "estimators/estimator.h"
 #include "experiments/cli/command_line.h"
@@ -124,7 +126,7 @@ void WriteSweepBounds(const std::string& out_dir, const SweepPreset& preset,
 
 int RunSweepCommand(const std::vector<std::string>& args) {
   SweepOptions options;
-  std::string out_dir, world_seed, seed, estimators;
+  std::string out_dir, world_seed, seed, estimators, scenario_dir;
   std::vector<std::string> variants;
   po::options_description desc("viomc sweep");
   std::string presets;
@@ -149,6 +151,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   bool bound = false;
   add("bound", po::bool_switch(&bound),
       "also write bound.csv: the Cramer-Rao bound of each white-noise setting (viomc bound)");
+  AddScenarioOption(&desc, &scenario_dir);
   AddWorldOptions(&desc, &options.world, &world_seed);
   AddTrialOptions(&desc, &options.trial);
   AddRunOptions(&desc, &options.run);
@@ -157,7 +160,8 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   if (!ParseCommandLine(args,
                         "usage: viomc sweep --preset " + presets + " --out DIR [--estimators " +
                             all_estimators +
-                            " --trials N --jobs J --seed S --world-seed S --duration SEC "
+                            " --trials N --jobs J --seed S --world-seed S --duration SEC | "
+                            "--scenario DIR "
                             "--shard i --num-shards n --resume]",
                         desc, &vm)) {
     return 0;
@@ -180,6 +184,14 @@ int RunSweepCommand(const std::vector<std::string>& args) {
     options.world.trajectory.duration_s = preset.default_duration_s;
   }
   FinishWorldOptions(world_seed, &options.world);
+  std::optional<simulation::ScenarioFolder> scenario;
+  if (!scenario_dir.empty()) {
+    // The folder's length replaces the preset's duration; its files fix the world.
+    Require(!bound, "bound", "needs the simulated world's point cloud; not with --scenario");
+    scenario = LoadScenario(scenario_dir, vm, &options.world, &options.trial);
+    options.scenario = &*scenario;
+    options.scenario_dir = core::NormalFolderPath(scenario_dir);
+  }
   FinishTrialOptions(options.trial);
   FinishEstimatorOptions(options.estimator, options.run);
   options.seed = ParseSeed(seed, "seed");
@@ -192,6 +204,7 @@ int RunSweepCommand(const std::vector<std::string>& args) {
   InstallStopHandlers();
 
   const SweepResult result = RunSweep(out_dir, options);
+  if (scenario) std::cout << NoTruthNote(*scenario, scenario_dir);
   std::cout << result.BriefReport();
   if (result.interrupted) {
     std::string command = "viomc sweep";

@@ -47,3 +47,9 @@ add_test(NAME ReportScript.Helpers
 viomc_add_test(viomc_cramer_rao_test SOURCES cramer_rao_test.cc LIBS viomc_experiments)
 # The trial runner's start state drawn from the prior.
 viomc_add_test(viomc_trial_runner_test SOURCES trial_runner_test.cc LIBS viomc_experiments)
+# `viomc run|sweep --scenario` end to end: byte-identical to the world that wrote the folder
+# (a tiny sweep: 3 settings x 2 trials of 2 s), shards, resume, no ground truth, bad input.
+viomc_add_test(viomc_scenario_command_test SOURCES scenario_command_test.cc
+               LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(viomc_scenario_command_test PRIVATE VIOMC_BINARY="$<TARGET_FILE:viomc>")
+add_dependencies(viomc_scenario_command_test viomc)
