@@ -445,6 +445,7 @@ ScenarioFolder ReadScenarioFolder(const std::string& dir) {
       s.T_sb = s.V_sb = Vec3::Constant(nan);
     }
   }
+  // As MakeWorldOnTrajectory sets it.
   world.options.trajectory.duration_s = core::ToSeconds(last_tick * core::kImuPeriodNs);
   char hex[17];
   std::snprintf(hex, sizeof(hex), "%016llx",

@@ -201,7 +201,8 @@ json TrajectoryJson(const Manifest& manifest, int points) {
   json out = {
       {"world_seed", world_seed},
       {"duration_s", manifest.scenario.empty() ? SweepTrajectory(manifest, &world_seed).duration_s
-                                               : core::ToSeconds(samples.back().t_ns)},
+                                               : static_cast<double>(samples.back().t_ns) /
+                                                     static_cast<double>(core::kNsPerSecond)},
       {"path_length_m", simulation::PathLength(samples)},
       {"t", t},
       {"T_sb", T},

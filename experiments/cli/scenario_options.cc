@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/time.h"
 
 namespace viomc::experiments {
 
@@ -71,6 +72,10 @@ simulation::ScenarioFolder LoadScenario(const std::string& dir, const po::variab
   }
   simulation::ScenarioFolder scenario = simulation::ReadScenarioFolder(dir);
   *world = scenario.world.options;
+  // What the manifest records: divided, so that a whole number of seconds stays whole (15, where
+  // the world's own ToSeconds gives 15.000000000000002; nothing a trial computes reads it).
+  world->trajectory.duration_s =
+      static_cast<double>(scenario.world.trajectory.back().t_ns) / core::kNsPerSecond;
   for (const auto& option : core::ImuNoiseDensities::Table()) {
     if (vm.count(option.name) && !vm[option.name].defaulted()) continue;  // given: it wins
     if (const auto* field = std::get_if<double core::ImuNoiseDensities::*>(&option.field)) {
