@@ -23,6 +23,7 @@
 #include "estimators/variant.h"
 #include "experiments/checkpoint.h"
 #include "experiments/manifest.h"
+#include "simulation/scenario_folder.h"
 #include "simulation/scenario_io.h"
 #include "tests/testing/files.h"
 
@@ -119,15 +120,16 @@ std::string Mutate(std::string text, std::mt19937_64& rng) {
   return text;
 }
 
-/// Feeds kMutants mutants of the corpus file `name` to `parse` (which throws on bad input).
+/// Feeds `mutants` mutants of the corpus file `name` to `parse` (which throws on bad input).
 void Fuzz(const std::string& name, uint64_t seed,
-          const std::function<void(const std::string& text, const std::string& where)>& parse) {
+          const std::function<void(const std::string& text, const std::string& where)>& parse,
+          int mutants = kMutants) {
   const std::string original = testing::ReadText(fs::path(VIOMC_FUZZ_CORPUS) / name);
   ASSERT_FALSE(original.empty()) << name;
   ASSERT_NO_THROW(parse(original, name)) << name << " of the corpus must parse";
   std::mt19937_64 rng(seed);
   int refused = 0;
-  for (int i = 0; i < kMutants; ++i) {
+  for (int i = 0; i < mutants; ++i) {
     const std::string mutant = Mutate(original, rng);
     try {
       parse(mutant, name);
@@ -143,7 +145,7 @@ void Fuzz(const std::string& name, uint64_t seed,
       ADD_FAILURE() << name << " mutant " << i << " (seed " << seed << ") threw " << e.what();
     }
   }
-  EXPECT_GT(refused, kMutants / 10) << name << ": the mutations should break many inputs";
+  EXPECT_GT(refused, mutants / 10) << name << ": the mutations should break many inputs";
 }
 
 TEST(ReaderFuzz, Tum) {
@@ -166,6 +168,37 @@ TEST(ReaderFuzz, GroundTruthCsv) {
       throw core::InvalidInput(where + message.substr(path.size()));
     }
   });
+  fs::remove_all(dir);
+}
+
+TEST(ReaderFuzz, ScenarioFolder) {
+  // Each file of a 32-tick noise-free folder (3 frames of 4 tracks) mutated in turn (200 mutants
+  // each, 3.9 s in all on /tmp of the shared machine, 0.2 s on tmpfs), the others
+  // as they are; the reader names the folder's path, which the check below replaces by the
+  // mutated file's corpus name (the message may name another file: a shorter imu.csv makes the
+  // ground truth's row count wrong).
+  const fs::path corpus = fs::path(VIOMC_FUZZ_CORPUS) / "scenario";
+  const fs::path dir =
+      fs::temp_directory_path() / ("viomc_fuzz_scenario_" + std::to_string(getpid()));
+  uint64_t seed = 6;
+  for (const char* file :
+       {"imu.csv", "tracks.csv", "camera.yaml", "imu.yaml", "groundtruth_exact.csv"}) {
+    fs::remove_all(dir);
+    fs::copy(corpus, dir);
+    Fuzz(
+        std::string("scenario/") + file, seed++,
+        [&](const std::string& text, const std::string& where) {
+          std::ofstream(dir / file, std::ios::binary | std::ios::trunc) << text;
+          try {
+            simulation::ReadScenarioFolder(dir.string());
+          } catch (const core::InvalidInput& e) {
+            const std::string message = e.what();
+            if (message.rfind(dir.string(), 0) != 0) throw;
+            throw core::InvalidInput(where + ": " + message.substr(dir.string().size()));
+          }
+        },
+        kMutants / 5);  // five files: the budget of one, each mutant written to disk
+  }
   fs::remove_all(dir);
 }
 
