@@ -75,7 +75,8 @@ int RunRun(const std::vector<std::string>& args) {
   simulation::TrialOptions trial_options;
   estimators::EstimatorOptions estimator_options;
   RunOptions run;
-  std::string out_dir, world_seed, seed, estimator = "ekf", scenario_dir;
+  std::string out_dir, world_seed, seed, setting_text = "0", trial_text = "0", estimator = "ekf",
+      scenario_dir;
   std::vector<std::string> variant_texts;
   double assumed_sigma_px = 1.0;
   po::options_description desc("viomc run");
@@ -88,6 +89,12 @@ int RunRun(const std::vector<std::string>& args) {
       "options (as in viomc sweep)");
   add("out", po::value(&out_dir), "folder to create for estimate.tum, states.csv, metrics.json");
   add("seed", po::value(&seed)->default_value("0"), "trial seed (integer >= 0)");
+  add("setting", po::value(&setting_text)->default_value(setting_text),
+      "setting index of the trial key (integer >= 0): with --seed and --trial, the key of trial "
+      "--trial of that setting in a sweep of master seed --seed (the setting's index is in the "
+      "sweep's manifest.json; give its noise options too)");
+  add("trial", po::value(&trial_text)->default_value(trial_text),
+      "trial index of the trial key (integer >= 0), as in a sweep's trials.csv");
   add("assumed-sigma-px", po::value(&assumed_sigma_px)->default_value(assumed_sigma_px),
       "pixel noise std the estimator assumes, px");
   AddScenarioOption(&desc, &scenario_dir);
@@ -114,6 +121,8 @@ int RunRun(const std::vector<std::string>& args) {
   FinishEstimatorOptions(estimator_options, run);
   simulation::TrialKey key;
   key.seed = ParseSeed(seed, "seed");
+  key.setting = ParseSeed(setting_text, "setting");
+  key.trial = ParseSeed(trial_text, "trial");
   const estimators::SensorModel sensors =
       SensorsFor(world_options, trial_options, assumed_sigma_px);
   std::vector<estimators::Variant> definitions;
@@ -148,8 +157,9 @@ int RunRun(const std::vector<std::string>& args) {
   std::cout << estimator << " on "
             << (scenario ? "scenario " + scenario_dir
                          : "world " + std::to_string(world_options.world_seed))
-            << ", trial seed " << key.seed << " (sigma_px " << trial_options.corruption.sigma_px
-            << ", drift " << trial_options.corruption.drift_px << ", attribution "
+            << ", trial seed " << key.seed << " setting " << key.setting << " trial " << key.trial
+            << " (sigma_px " << trial_options.corruption.sigma_px << ", drift "
+            << trial_options.corruption.drift_px << ", attribution "
             << trial_options.corruption.attribution << ", assumed " << assumed_sigma_px << ")\n"
             << (scenario ? NoTruthNote(*scenario, scenario_dir) : "") << metrics.BriefReport()
             << "written to " << out_dir << "\n";
