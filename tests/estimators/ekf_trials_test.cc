@@ -14,6 +14,7 @@
 #include "evaluation/consistency.h"
 #include "experiments/trial_runner.h"
 #include "tests/testing/feed_trial.h"
+#include "tests/testing/reference_run.h"
 
 namespace viomc::experiments {
 namespace {
@@ -54,10 +55,23 @@ std::vector<evaluation::Nees> NeesOf(const TrialRecord& r) {
   return nees;
 }
 
+/// Trials of the 1 px test whose ATE is checked (seeds 0-9).
+constexpr int kAccuracyTrials = 10;
+
+/// ATE (se3, m) of the reference run: `viomc run --estimator ekf --sigma-px 1
+/// --assumed-sigma-px 1 --seed S` for S = 1000-1039 (keys (S, 0, 0), disjoint from the test's
+/// seeds 0-9), mean and sample std of metrics.json's ate_se3_rmse (docs/testing.md).
+constexpr testing::ReferenceRun kEkfReference{0.003377, 0.000515, 40};
+
+/// The master seed of the 2 px test's trials.
+constexpr uint64_t kTwoPixelSeed = 22;
+
 TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
-  // 20 trials at sigma_px = assumed = 1. The average pose NEES over trials at frame t is
-  // chi-square(20 * 6) / 20 if the filter is consistent; the issue asks for its mean over time
-  // within a factor 2 of the dimension 6, and for the fraction of frames inside the 95 % band.
+  // 20 trials at sigma_px = assumed = 1 (keys (seed, 0, 0), seed 0-19). If the filter is
+  // consistent, 20 times the average pose NEES at frame t is chi-square(20 * 6), so that average
+  // lies in AverageNeesBand(6, 20) = [4.58, 7.61] at 95 %; its mean over time must lie there too
+  // (measured 6.28). ATE: the mean over seeds 0-9 must stay under MeanBound(kEkfReference, 10) =
+  // 3.38 + 3 * 0.515 * sqrt(1/10 + 1/40) = 3.92 mm (measured 3.17 mm; the old bound was 0.1 m).
   constexpr int kTrials = 20;
   simulation::TrialOptions o;
   o.corruption.sigma_px = 1.0;
@@ -68,7 +82,7 @@ TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
     const TrialRecord r = RunEkf(o, seed, 1.0);
     ASSERT_FALSE(r.diverged) << "seed " << seed << ": " << r.diverged_reason;
     sums.Add(NeesOf(r));
-    if (seed < 10) {  // the accuracy figures of the issue: 10 trials
+    if (seed < kAccuracyTrials) {
       const TrialMetrics m = ComputeMetrics(r);
       scale_sum += m.scale_factor;
       ate_sum += m.ate_se3_rmse;
@@ -85,13 +99,45 @@ TEST(EkfTrials, ConsistentAndAccurateAtOnePixel) {
       "average pose NEES over %d trials: mean over time %.3f (dimension 6), %.1f %% of "
       "frames inside the 95 %% band [%.3f, %.3f]\n",
       kTrials, mean, 100.0 * inside, band.lower, band.upper);
-  std::printf("10 trials: ATE (se3) %.4f +- %.4f m, mean scale factor %.5f\n", ate_mean, ate_std,
-              scale);
-  EXPECT_GT(mean, 3.0);
-  EXPECT_LT(mean, 12.0);
+  std::printf("%d trials: ATE (se3) %.5f +- %.5f m (bound %.5f m), mean scale factor %.5f\n",
+              accuracy_trials, ate_mean, ate_std,
+              testing::MeanBound(kEkfReference, accuracy_trials), scale);
+  EXPECT_GE(mean, band.lower);
+  EXPECT_LE(mean, band.upper);
   EXPECT_GT(scale, 0.95);
   EXPECT_LT(scale, 1.05);
-  EXPECT_LT(ate_mean, 0.1);  // centimetres, not decimetres
+  EXPECT_LT(ate_mean, testing::MeanBound(kEkfReference, accuracy_trials));
+}
+
+TEST(EkfTrials, ConsistentAtTwoPixels) {
+  // sigma_px = assumed = 2 on 20 s of the default world, 8 trials (keys (22, 1, trial): a
+  // setting of its own, not the 1 px test's draws). Every other consistency test runs at 1 px,
+  // where a pixel noise covariance R = sigma I (the standard deviation used as the variance)
+  // equals sigma^2 I; at 2 px it makes the filter 2x overconfident in its pixels, and the
+  // mean pose NEES leaves the 8-trial band AverageNeesBand(6, 8) = [3.84, 8.63] (95 %):
+  // measured 7.03 with sigma^2, 10.18 with R = sigma I (mutant in tests/mutants.txt).
+  // Excluded from the sanitizer run with the other EkfTrials.Consistent* (5 s of CPU in Release).
+  constexpr int kTrials = 8;
+  simulation::WorldOptions world_options;
+  world_options.trajectory.duration_s = 20.0;
+  const simulation::World world = simulation::MakeWorld(world_options);
+  simulation::TrialOptions o;
+  o.corruption.sigma_px = 2.0;
+  evaluation::NeesSums sums;
+  for (int i = 0; i < kTrials; ++i) {
+    const simulation::TrialData trial =
+        simulation::MakeTrial(world, o, {kTwoPixelSeed, 1, static_cast<uint64_t>(i)});
+    const TrialRecord r = RunTrial(world, trial, "ekf", SensorsFor(world.options, o, 2.0),
+                                   estimators::EstimatorOptions{}, RunOptions{});
+    ASSERT_FALSE(r.diverged) << "trial " << i << ": " << r.diverged_reason;
+    sums.Add(NeesOf(r));
+  }
+  const evaluation::ChiSquareBand band = evaluation::AverageNeesBand(6, kTrials);
+  const auto [mean, inside] = MeanAverageNees(sums, kTrials);
+  std::printf("2 px: mean average pose NEES %.3f, %.1f %% of frames inside [%.3f, %.3f]\n", mean,
+              100.0 * inside, band.lower, band.upper);
+  EXPECT_GE(mean, band.lower);
+  EXPECT_LE(mean, band.upper);
 }
 
 TEST(EkfTrials, ConsistentAndAccurateAtQuarterPixel) {

@@ -13,9 +13,11 @@
 #include "core/errors.h"
 #include "estimators/estimator.h"
 #include "estimators/swf/swf.h"
+#include "evaluation/chi_square.h"
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 #include "tests/experiments/run_viomc.h"
+#include "tests/testing/reference_run.h"
 
 namespace viomc::estimators::swf {
 namespace {
@@ -25,11 +27,12 @@ struct TrialResult {
   size_t frames = 0;
 };
 
-/// Runs trials `seeds` of one setting on `world`, two at a time (trials are independent).
+/// Runs the trials of `keys` of one setting on `world`, two at a time (trials are independent).
 std::vector<TrialResult> RunTrials(const simulation::World& world,
                                    const simulation::TrialOptions& trial_options,
-                                   double assumed_sigma_px, const std::vector<uint64_t>& seeds) {
-  std::vector<TrialResult> results(seeds.size());
+                                   double assumed_sigma_px,
+                                   const std::vector<simulation::TrialKey>& keys) {
+  std::vector<TrialResult> results(keys.size());
   const SensorModel sensors =
       experiments::SensorsFor(world.options, trial_options, assumed_sigma_px);
   size_t next = 0;
@@ -39,12 +42,10 @@ std::vector<TrialResult> RunTrials(const simulation::World& world,
       size_t i;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        if (next == seeds.size()) return;
+        if (next == keys.size()) return;
         i = next++;
       }
-      simulation::TrialKey key;
-      key.seed = seeds[i];
-      const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, key);
+      const simulation::TrialData trial = simulation::MakeTrial(world, trial_options, keys[i]);
       const experiments::TrialRecord record = experiments::RunTrial(
           world, trial, "swf", sensors, EstimatorOptions{}, experiments::RunOptions{});
       results[i].metrics = experiments::ComputeMetrics(record);
@@ -70,33 +71,82 @@ double Std(const std::vector<double>& v) {
   return std::sqrt(s / (v.size() - 1));
 }
 
+/// ATE (se3, m) of the reference run: `viomc run --estimator swf --sigma-px 1
+/// --assumed-sigma-px 1 --seed S` for S = 1000-1019 (keys (S, 0, 0), disjoint from the test's
+/// seeds 0-9), mean and sample std of metrics.json's ate_se3_rmse (docs/testing.md).
+constexpr testing::ReferenceRun kSwfReference{0.015134, 0.003487, 20};
+
+/// Mean over trials of the per-trial mean pose NEES, and the band it must lie in: with equal
+/// frame counts it is the mean over time of the average over trials, whose value at a frame is
+/// chi-square(trials * 6) / trials for a consistent smoother (AverageNeesBand, 95 %).
+void ExpectPoseNeesInBand(const std::vector<TrialResult>& results) {
+  std::vector<double> nees;
+  for (const TrialResult& r : results) nees.push_back(r.metrics.nees_pose_mean);
+  const evaluation::ChiSquareBand band =
+      evaluation::AverageNeesBand(6, static_cast<int>(results.size()));
+  std::printf("%zu trials: mean pose NEES %.3f, band [%.3f, %.3f]\n", results.size(), Mean(nees),
+              band.lower, band.upper);
+  EXPECT_GE(Mean(nees), band.lower);
+  EXPECT_LE(Mean(nees), band.upper);
+}
+
 TEST(SwfTrials, TenTrialsOfTheDefaultWorldAreAccurate) {
+  // Seeds 0-9 at sigma_px = assumed = 1. ATE: the mean must stay under MeanBound(kSwfReference,
+  // 10) = 15.13 + 3 * 3.49 * sqrt(1/10 + 1/20) = 19.19 mm (measured 14.66 mm; the old bound was
+  // 0.2 m). NEES: the mean pose NEES must lie in AverageNeesBand(6, 10) = [4.05, 8.33] (measured
+  // 6.92).
   const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
   simulation::TrialOptions options;
   options.corruption.sigma_px = 1.0;
-  const std::vector<TrialResult> results =
-      RunTrials(world, options, 1.0, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
-  std::vector<double> ate, scale, nees, time;
+  std::vector<simulation::TrialKey> keys;
+  for (uint64_t seed = 0; seed < 10; ++seed) keys.push_back({seed, 0, 0});
+  const std::vector<TrialResult> results = RunTrials(world, options, 1.0, keys);
+  std::vector<double> ate, scale, time;
   for (size_t i = 0; i < results.size(); ++i) {
     const experiments::TrialMetrics& m = results[i].metrics;
     EXPECT_FALSE(m.diverged) << "seed " << i << ": " << m.diverged_reason;
     EXPECT_EQ(results[i].frames, world.frames.size()) << "seed " << i;
     ate.push_back(m.ate_se3_rmse);
     scale.push_back(m.scale_factor);
-    nees.push_back(m.nees_pose_mean);
     time.push_back(m.wall_time_s);
-    std::printf("seed %zu: ATE (se3) %.4f m, scale %.4f, NEES pose %.2f, %.2f s\n", i,
+    std::printf("seed %zu: ATE (se3) %.5f m, scale %.4f, NEES pose %.2f, %.2f s\n", i,
                 m.ate_se3_rmse, m.scale_factor, m.nees_pose_mean, m.wall_time_s);
   }
+  const double bound = testing::MeanBound(kSwfReference, static_cast<int>(ate.size()));
   std::printf(
-      "10 trials: ATE (se3) %.4f +- %.4f m (mean +- std, max %.4f), scale %.4f +- %.4f, "
-      "NEES pose %.2f, %.2f s per trial\n",
-      Mean(ate), Std(ate), *std::max_element(ate.begin(), ate.end()), Mean(scale), Std(scale),
-      Mean(nees), Mean(time));
+      "10 trials: ATE (se3) %.5f +- %.5f m (mean +- std, max %.5f; bound %.5f), scale %.4f +- "
+      "%.4f, %.2f s per trial\n",
+      Mean(ate), Std(ate), *std::max_element(ate.begin(), ate.end()), bound, Mean(scale),
+      Std(scale), Mean(time));
   EXPECT_GE(Mean(scale), 0.95);
   EXPECT_LE(Mean(scale), 1.05);
-  // A loose bound that catches a broken smoother (the EKF gives ~0.01 m on this world).
-  EXPECT_LT(Mean(ate), 0.2);
+  EXPECT_LT(Mean(ate), bound);
+  ExpectPoseNeesInBand(results);
+}
+
+TEST(SwfTrials, ConsistentAtTwoPixels) {
+  // sigma_px = assumed = 2 on 20 s of the default world, 6 trials (keys (22, 1, trial): a
+  // setting of its own). Every other smoother trial runs at 1 px, where a pixel residual left
+  // unweighted equals the right (pi(h) - uv) / sigma; at 2 px that makes the smoother 4x
+  // overconfident in its pixels and the mean pose NEES leaves the 6-trial band
+  // AverageNeesBand(6, 6) = [3.56, 9.07] (95 %): measured 7.20, unweighted 16.9. (Weighting by
+  // 1 / sigma^2, 4x underconfident, gives 5.59: the smoother's pose NEES is not that sensitive
+  // to it, ReprojectionFactor.ResidualIsThePixelErrorOverSigma rules it out.)
+  // Excluded from the sanitizer run (14 s of CPU in Release).
+  simulation::WorldOptions world_options;
+  world_options.trajectory.duration_s = 20.0;
+  const simulation::World world = simulation::MakeWorld(world_options);
+  simulation::TrialOptions options;
+  options.corruption.sigma_px = 2.0;
+  std::vector<simulation::TrialKey> keys;
+  for (uint64_t trial = 0; trial < 6; ++trial) keys.push_back({22, 1, trial});
+  const std::vector<TrialResult> results = RunTrials(world, options, 2.0, keys);
+  for (size_t i = 0; i < results.size(); ++i) {
+    EXPECT_FALSE(results[i].metrics.diverged) << "trial " << i;
+    std::printf("trial %zu: ATE (se3) %.5f m, NEES pose %.2f\n", i, results[i].metrics.ate_se3_rmse,
+                results[i].metrics.nees_pose_mean);
+  }
+  ExpectPoseNeesInBand(results);
 }
 
 /// The window's landmark counts after each frame of a short noise-free trial of the default
