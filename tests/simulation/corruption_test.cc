@@ -29,7 +29,7 @@ TEST(PixelNoise, IsZeroMeanWithTheGivenStd) {
   auto frames = Frames(200, 100, 3);
   const auto perfect = frames;
   PixelNoise noise(1.5, core::RandomStream(1));
-  double sum = 0, sum2 = 0;
+  double sum = 0, sum2 = 0, sum_uv = 0;
   int n = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
     noise.Apply(&frames[i]);
@@ -37,12 +37,17 @@ TEST(PixelNoise, IsZeroMeanWithTheGivenStd) {
       const Vec2 d = frames[i].features[j].uv - perfect[i].features[j].uv;
       sum += d.x() + d.y();
       sum2 += d.squaredNorm();
+      sum_uv += d.x() * d.y();
       n += 2;
     }
   }
   // Standard errors: mean sigma / sqrt(n), variance sigma^2 sqrt(2 / n); 5 of them.
   EXPECT_NEAR(sum / n, 0.0, 5 * 1.5 / std::sqrt(n));
   EXPECT_NEAR(sum2 / n / (1.5 * 1.5), 1.0, 5 * std::sqrt(2.0 / n));
+  // u and v are independent draws: over the n / 2 pixels, the mean of du dv / sigma^2 has mean
+  // 0 and standard error 1 / sqrt(n / 2). Rules out one draw used for both axes (correlation 1,
+  // which the two checks above, on each axis' variance and the summed mean, do not see).
+  EXPECT_NEAR(sum_uv / (n / 2) / (1.5 * 1.5), 0.0, 5 / std::sqrt(n / 2.0));
 }
 
 TEST(PixelDrift, StartsAtZeroAndWalksWithTheGivenStep) {
