@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/time.h"
@@ -56,6 +57,31 @@ TEST(Imu, WhiteNoiseAndBiasWalkHaveTheDiscretizedStandardDeviations) {
   check(sum_ba, o.accelerometer_random_walk * std::sqrt(dt));
   check(sum_bg, o.gyroscope_random_walk * std::sqrt(dt));
   EXPECT_EQ(imu.b_g[0], Vec3::Zero());
+}
+
+TEST(Imu, SampleKCarriesTheBiasesOfTickKAdded) {
+  // White noise off, bias walks on: sample k must be the true rate plus b_g[k] and the true
+  // specific force plus b_a[k], exactly (one addition each). Rules out the bias subtracted (the
+  // opposite sign convention to the estimators' model gyro = w + b_g) and the bias of tick k + 1.
+  // With white noise on, the variance test above does not see the sign: over 20 s the flipped
+  // bias adds (2 b_g)^2 ~ 1e-9 (rad/s)^2 per axis to a white-noise variance of 4e-8, +2.5 %,
+  // under that test's 5-standard-error tolerance of 4.6 %.
+  const auto t = Short();
+  ImuNoiseOptions o;
+  o.accelerometer_noise_density = 0;
+  o.gyroscope_noise_density = 0;
+  core::RandomStream noise(5), bias(6);
+  const ImuData imu = SynthesizeImu(t, o, &noise, &bias);
+  double largest_b_g = 0, largest_b_a = 0;
+  for (size_t k = 0; k < imu.samples.size(); ++k) {
+    ASSERT_EQ(imu.samples[k].gyro, (t[k].gyro_b + imu.b_g[k]).eval()) << k;
+    ASSERT_EQ(imu.samples[k].accel, (t[k].accel_b + imu.b_a[k]).eval()) << k;
+    largest_b_g = std::max(largest_b_g, imu.b_g[k].norm());
+    largest_b_a = std::max(largest_b_a, imu.b_a[k].norm());
+  }
+  // The walks moved (sigma sqrt(20 s) ~ 2e-5 rad/s, 1.3e-3 m/s^2), so the check has teeth.
+  EXPECT_GT(largest_b_g, 1e-6);
+  EXPECT_GT(largest_b_a, 1e-4);
 }
 
 TEST(Imu, NegativeDensityIsInvalid) {
