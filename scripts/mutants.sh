@@ -61,19 +61,30 @@ export CCACHE_BASEDIR=$src  # as scripts/setup.sh: paths relative to the checkou
 log=$scratch/log
 mkdir -p "$log"
 tests_excluded='slurm|ReportCommand|ReportScript|viomc_evo_agreement'
+# The long Monte-Carlo tests (~530 of the suite's ~780 s on the loaded 2-core machine) run in a
+# second pass, only when every other test passed: most mutants are killed by a unit test, and
+# ctest runs in declaration order, which puts the estimators' factor tests after the EKF trials.
+tests_slow='SwfTrials\.TenTrials|EkfTrials\.|EstimatorContract\.GrossCorruption'
 
 build_copy() {
   cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DVIOMC_BUILD_BENCH=OFF >/dev/null &&
     cmake --build "$build" -j"$jobs" -- --no-print-directory
 }
-# Runs the suite; prints the first failing test's name (empty when all pass).
+# Runs the suite in two passes (the slow tests last); prints the first failing test's name
+# (empty when all pass).
 run_suite() {
   local out=$1
-  (cd "$build" && ctest -E "$tests_excluded" --stop-on-failure --timeout "$timeout" \
+  (cd "$build" && ctest -E "$tests_excluded|$tests_slow" --stop-on-failure --timeout "$timeout" \
     -j"$jobs" --output-on-failure) >"$out" 2>&1 || true
+  if grep -q '100% tests passed' "$out"; then
+    (cd "$build" && ctest -R "$tests_slow" -E "$tests_excluded" --stop-on-failure \
+      --timeout "$timeout" -j"$jobs" --output-on-failure) >>"$out" 2>&1 || true
+  fi
   grep -m1 -E '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*\*\*\*' "$out" |
     sed -E 's/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: ([^ ]+) .*/\1/' || true
 }
+# True when both passes of run_suite ran and passed every test.
+suite_passed() { [ "$(grep -c '100% tests passed' "$1")" -eq 2 ]; }
 
 echo "mutants: building the unmutated copy in $build"
 build_copy >"$log/base-build.txt" 2>&1 || { echo "mutants: the unmutated copy does not build (see $log/base-build.txt)" >&2; exit 1; }
@@ -82,7 +93,7 @@ if [ "${VIOMC_MUTANTS_SKIP_BASELINE:-0}" = 1 ]; then
 else
   echo "mutants: running the suite on the unmutated copy"
   first=$(run_suite "$log/base-test.txt")
-  if [ -n "$first" ] || ! grep -q '100% tests passed' "$log/base-test.txt"; then
+  if [ -n "$first" ] || ! suite_passed "$log/base-test.txt"; then
     echo "mutants: the unmutated copy fails its tests (${first:-see log}; $log/base-test.txt)" >&2
     exit 1
   fi
@@ -110,7 +121,7 @@ for row in "${selected[@]}"; do
     killer=$(run_suite "$log/$number-test.txt")
     if [ -n "$killer" ]; then
       outcome=killed
-    elif grep -q '100% tests passed' "$log/$number-test.txt"; then
+    elif suite_passed "$log/$number-test.txt"; then
       outcome=survived killer=-
     else
       outcome=killed killer="(ctest: see $log/$number-test.txt)"
