@@ -279,6 +279,24 @@ TEST(TriangulationOptions, IsValidNamesTheBadField) {
                core::InvalidInput);
 }
 
+TEST(EstimatorTriangulationOptions, AngularGateIsFivePixelSigmasOverTheFocalLength) {
+  // One pixel at the principal point subtends 1 / fx rad, so a 5-sigma correction is
+  // 5 sigma / fx: 1e-2 rad for sigma 1 px, fx 500 px, 2.5e-2 for sigma 2.5 px. Rules out
+  // multiplying by fx (5 sigma fx = 2500 rad, clamped to pi/2: the gate accepts everything; the
+  // other triangulation tests pass with it) and a gate that ignores sigma. The clamp's ends: sigma
+  // 0 gives 1e-4, sigma 1e6 gives pi/2. The other fields pass through (parallax in rad).
+  const TriangulationOptions o = EstimatorTriangulationOptions(2.0, 0.2, 80.0, 1.0, 500.0);
+  EXPECT_NEAR(o.max_angular_error_rad, 1e-2, 1e-15);
+  EXPECT_NEAR(EstimatorTriangulationOptions(2.0, 0.2, 80.0, 2.5, 500.0).max_angular_error_rad,
+              2.5e-2, 1e-15);
+  EXPECT_EQ(EstimatorTriangulationOptions(2.0, 0.2, 80.0, 0.0, 500.0).max_angular_error_rad, 1e-4);
+  EXPECT_EQ(EstimatorTriangulationOptions(2.0, 0.2, 80.0, 1e6, 500.0).max_angular_error_rad,
+            M_PI / 2);
+  EXPECT_NEAR(o.min_parallax_rad, 2.0 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(o.min_depth, 0.2);
+  EXPECT_EQ(o.max_depth, 80.0);
+}
+
 /// Camera pose in s at centre C looking at X_s (z axis toward it), turned by a small rotation.
 Pose LookAt(const Vec3& C, const Vec3& X_s, const Vec3& jitter) {
   const Vec3 z = (X_s - C).normalized();
