@@ -46,6 +46,17 @@ std::pair<double, double> MeanAverageNees(const evaluation::NeesSums& sums, int 
   return {mean / frames, static_cast<double>(inside) / frames};
 }
 
+/// Asserts that the mean over time of the average pose NEES of `trials` trials lies inside that
+/// average's 95 % chi-square band (printing both, with `label`).
+void ExpectMeanAverageNeesInBand(const evaluation::NeesSums& sums, int trials, const char* label) {
+  const evaluation::ChiSquareBand band = evaluation::AverageNeesBand(6, trials);
+  const auto [mean, inside] = MeanAverageNees(sums, trials);
+  std::printf("%s: mean average pose NEES %.3f, %.1f %% of frames inside [%.3f, %.3f]\n", label,
+              mean, 100.0 * inside, band.lower, band.upper);
+  EXPECT_GE(mean, band.lower);
+  EXPECT_LE(mean, band.upper);
+}
+
 /// The per-frame NEES of a record.
 std::vector<evaluation::Nees> NeesOf(const TrialRecord& r) {
   std::vector<evaluation::Nees> nees;
@@ -132,12 +143,7 @@ TEST(EkfTrials, ConsistentAtTwoPixels) {
     ASSERT_FALSE(r.diverged) << "trial " << i << ": " << r.diverged_reason;
     sums.Add(NeesOf(r));
   }
-  const evaluation::ChiSquareBand band = evaluation::AverageNeesBand(6, kTrials);
-  const auto [mean, inside] = MeanAverageNees(sums, kTrials);
-  std::printf("2 px: mean average pose NEES %.3f, %.1f %% of frames inside [%.3f, %.3f]\n", mean,
-              100.0 * inside, band.lower, band.upper);
-  EXPECT_GE(mean, band.lower);
-  EXPECT_LE(mean, band.upper);
+  ExpectMeanAverageNeesInBand(sums, kTrials, "2 px");
 }
 
 TEST(EkfTrials, ConsistentAndAccurateAtQuarterPixel) {
@@ -156,12 +162,7 @@ TEST(EkfTrials, ConsistentAndAccurateAtQuarterPixel) {
     ASSERT_FALSE(r.diverged) << "seed " << seed << ": " << r.diverged_reason;
     sums.Add(NeesOf(r));
   }
-  const evaluation::ChiSquareBand band = evaluation::AverageNeesBand(6, kTrials);
-  const auto [mean, inside] = MeanAverageNees(sums, kTrials);
-  std::printf("0.25 px: mean average pose NEES %.3f, %.1f %% of frames inside [%.3f, %.3f]\n", mean,
-              100.0 * inside, band.lower, band.upper);
-  EXPECT_GE(mean, band.lower);
-  EXPECT_LE(mean, band.upper);
+  ExpectMeanAverageNeesInBand(sums, kTrials, "0.25 px");
 }
 
 /// The log-depth NEES of the features as they entered the state, over trials of `world`.
