@@ -19,6 +19,7 @@ add_library(viomc_estimators
   factors/prior_factor.cc
   factors/reprojection_factor.cc
   factors/schur_complement.cc
+  swf/frame_rules.cc
   swf/marginalization.cc
   swf/swf.cc
   swf/swf_options.cc

@@ -17,6 +17,7 @@
 #include "estimators/factors/pose_manifold.h"
 #include "estimators/factors/prior_factor.h"
 #include "estimators/factors/schur_complement.h"
+#include "estimators/swf/frame_rules.h"
 #include "estimators/swf/marginalization.h"
 #include "estimators/swf/window.h"
 #include "estimators/triangulation.h"
@@ -55,8 +56,7 @@ class Swf::Impl {
     triangulation_ = EstimatorTriangulationOptions(options_.min_parallax_deg, options_.min_depth,
                                                    options_.max_depth, sensors_.assumed_sigma_px,
                                                    sensors_.camera.fx);
-    gate_ =
-        options_.gate_probability < 1.0 ? -2.0 * std::log1p(-options_.gate_probability) : INFINITY;
+    gate_ = SightingGate(options_.gate_probability);
     window_ = std::make_unique<Window>(
         sensors_, loss_.get(), options_.max_landmarks * (options_.free_ended_landmarks ? 2 : 1));
     window_->set_fixed_anchors(options_.landmarks_in_prior);
@@ -447,19 +447,10 @@ void Swf::Impl::DecideKeyframe() {
   if (core::ToSeconds(n.t_ns - p.t_ns) >= options_.max_keyframe_interval_s) return;
   const core::Pose g_sc_n = factors::GetPose(n.pose) * sensors_.g_bc;
   const core::Pose g_sc_p = factors::GetPose(p.pose) * sensors_.g_bc;
-  const core::Mat3 R_np = g_sc_n.R.transpose() * g_sc_p.R;
-  double sum = 0.0;
-  int shared = 0;
-  for (const auto& [track, uv_n] : n.sightings) {
-    const auto it = p.sightings.find(track);
-    if (it == p.sightings.end()) continue;
-    const Vec3 f_n = R_np * sensors_.camera.Unproject(it->second);
-    if (!(f_n.z() > 0)) continue;
-    sum += (uv_n - sensors_.camera.Project(f_n)).norm();
-    ++shared;
-  }
-  if (shared < options_.min_keyframe_tracks) return;
-  n.keyframe = sum / shared >= options_.min_keyframe_parallax_px;
+  const KeyframeParallax parallax =
+      MeanCompensatedParallax(g_sc_p, g_sc_n, p.sightings, n.sightings, sensors_.camera);
+  if (parallax.shared < options_.min_keyframe_tracks) return;
+  n.keyframe = parallax.mean_px >= options_.min_keyframe_parallax_px;
 }
 
 void Swf::Impl::AddFrame(const core::FeatureFrame& f) {

@@ -18,6 +18,9 @@ viomc_add_test(viomc_marginalization_test SOURCES factors/marginalization_test.c
                LIBS viomc_estimators)
 # The smoother on whole trials (factory + trial runner) and `viomc run --estimator swf`.
 viomc_add_test(viomc_swf_window_test SOURCES swf_window_test.cc LIBS viomc_estimators)
+# The smoother's keyframe and gate rules.
+viomc_add_test(viomc_swf_frame_rules_test SOURCES swf_frame_rules_test.cc
+               LIBS viomc_estimators viomc_evaluation)
 viomc_add_test(viomc_swf_marginalization_test SOURCES swf_marginalization_test.cc
                LIBS viomc_estimators)
 viomc_add_test(viomc_swf_trial_test SOURCES swf_trial_test.cc LIBS viomc_experiments)
