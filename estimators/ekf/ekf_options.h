@@ -22,7 +22,8 @@ enum class Insertion {
 /// Which qualified candidates take the free slots first.
 enum class CandidateOrder {
   kOldest,     ///< the longest-tracked (earliest first view), ties by track id
-  kConfident,  ///< the smallest subfilter log-depth std (the XIVO-style order)
+  kConfident,  ///< the smallest subfilter log-depth std (the XIVO-style order; the default since
+               ///< session 9, docs/ekf.md "The candidate order")
 };
 
 /// Options of `ekf`; reachable as --ekf.NAME and in the INI section [ekf].
@@ -46,7 +47,7 @@ struct EkfOptions {
   double min_depth = 0.1;    ///< features nearer than this are not initialized, m, > 0
   double max_depth = 100.0;  ///< nor farther than this, m, > min_depth
   Insertion insertion = Insertion::kJoint;                   ///< how a feature enters the state
-  CandidateOrder candidate_order = CandidateOrder::kOldest;  ///< who gets the free slots first
+  CandidateOrder candidate_order = CandidateOrder::kConfident;  ///< who gets the free slots first
   /// Joint insertion: body poses of this many past frames stay cloned in the state (one every
   /// clone_stride frames), so sightings there can enter the initializing update, [1, 100].
   int clone_window = 6;

@@ -72,7 +72,7 @@ constexpr int kAccuracyTrials = 10;
 /// ATE (se3, m) of the reference run: `viomc run --estimator ekf --sigma-px 1
 /// --assumed-sigma-px 1 --seed S` for S = 1000-1039 (keys (S, 0, 0), disjoint from the test's
 /// seeds 0-9), mean and sample std of metrics.json's ate_se3_rmse (docs/testing.md).
-constexpr testing::ReferenceRun kEkfReference{0.003377, 0.000515, 40};
+constexpr testing::ReferenceRun kEkfReference{0.002977, 0.000492, 40};
 
 /// The master seed of the 2 px test's trials.
 constexpr uint64_t kTwoPixelSeed = 22;
