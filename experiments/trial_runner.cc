@@ -19,13 +19,17 @@ namespace viomc::experiments {
 
 const core::OptionTable<RunOptions>& RunOptions::Table() {
   using core::Positive;
+  using core::PositiveAtMost;
   using O = RunOptions;
+  // A prior std's square is a variance of P0: above 1e154 it would overflow to inf (the largest
+  // double is 1.8e308), and P0 would no longer be a covariance.
+  constexpr double kMaxStd = RunOptions::kMaxPriorStd;
   static const core::OptionTable<RunOptions> table = {
-      {"prior-rotation-std", &O::prior_rotation_std, Positive(), "rad"},
-      {"prior-position-std", &O::prior_position_std, Positive(), "m"},
-      {"prior-velocity-std", &O::prior_velocity_std, Positive(), "m/s"},
-      {"prior-gyro-bias-std", &O::prior_gyro_bias_std, Positive(), "rad/s"},
-      {"prior-accel-bias-std", &O::prior_accel_bias_std, Positive(), "m/s^2"},
+      {"prior-rotation-std", &O::prior_rotation_std, PositiveAtMost(kMaxStd), "rad"},
+      {"prior-position-std", &O::prior_position_std, PositiveAtMost(kMaxStd), "m"},
+      {"prior-velocity-std", &O::prior_velocity_std, PositiveAtMost(kMaxStd), "m/s"},
+      {"prior-gyro-bias-std", &O::prior_gyro_bias_std, PositiveAtMost(kMaxStd), "rad/s"},
+      {"prior-accel-bias-std", &O::prior_accel_bias_std, PositiveAtMost(kMaxStd), "m/s^2"},
       {"divergence-position", &O::divergence_position_m, Positive(),
        "position error that marks a trial diverged, m"},
       {"start-state",

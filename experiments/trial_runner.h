@@ -22,12 +22,14 @@ enum class StartState {
 
 /// How a trial is run and judged.
 struct RunOptions {
+  /// The largest prior std accepted: its square (1e308) is still a finite variance.
+  static constexpr double kMaxPriorStd = 1e154;
   // Prior standard deviations of the start state.
-  double prior_rotation_std = 1e-3;      ///< rad, > 0
-  double prior_position_std = 1e-3;      ///< m, > 0
-  double prior_velocity_std = 1e-3;      ///< m/s, > 0
-  double prior_gyro_bias_std = 1e-4;     ///< rad/s, > 0
-  double prior_accel_bias_std = 1e-3;    ///< m/s^2, > 0
+  double prior_rotation_std = 1e-3;      ///< rad, (0, kMaxPriorStd]
+  double prior_position_std = 1e-3;      ///< m, (0, kMaxPriorStd]
+  double prior_velocity_std = 1e-3;      ///< m/s, (0, kMaxPriorStd]
+  double prior_gyro_bias_std = 1e-4;     ///< rad/s, (0, kMaxPriorStd]
+  double prior_accel_bias_std = 1e-3;    ///< m/s^2, (0, kMaxPriorStd]
   double divergence_position_m = 100.0;  ///< position error that marks divergence, m, > 0
   StartState start_state = StartState::kPriorDraw;  ///< where every estimator of a trial starts
 

@@ -58,7 +58,10 @@ TEST(Cli, RunRejectsBadEstimatorOptions) {
   for (const std::string& args :
        {"run --out " + out + " --estimator nope", "run --out " + out + " --ekf.max-features 0",
         "run --out " + out + " --sigma-px=-1", "run --out " + out + " --assumed-sigma-px 0",
-        "run --out " + out + " --ekf.gate-probability 2", "run --out " + out + " --seed x"}) {
+        "run --out " + out + " --ekf.gate-probability 2", "run --out " + out + " --seed x",
+        // A prior std whose square overflows to inf (1e155^2 > 1.8e308): P0 is no covariance.
+        "run --out " + out + " --prior-velocity-std 1e155",
+        "run --out " + out + " --prior-rotation-std 1e300"}) {
     const auto r = RunViomc(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
@@ -67,6 +70,9 @@ TEST(Cli, RunRejectsBadEstimatorOptions) {
   const auto r = RunViomc("run --out " + out + " --estimator nope");
   EXPECT_NE(r.err.find("valid: ekf"), std::string::npos) << r.err;
   EXPECT_NE(RunViomc("run --out " + out + " --ekf.max-features 0").err.find("--ekf.max-features"),
+            std::string::npos);
+  EXPECT_NE(RunViomc("run --out " + out + " --prior-velocity-std 1e155")
+                .err.find("--prior-velocity-std"),
             std::string::npos);
 }
 
