@@ -14,10 +14,16 @@ using factors::NormalEquations;
 using factors::PriorFactor;
 using factors::Variable;
 
-Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estimates) {
+Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estimates,
+                                               bool first_estimate_landmarks) {
+  return MarginalizeStateKeepingLandmarks(window, 0, first_estimates, first_estimate_landmarks);
+}
+
+Marginalized MarginalizeStateKeepingLandmarks(Window* window, size_t index, bool first_estimates,
+                                              bool first_estimate_landmarks) {
   Marginalized out;
   const auto& states = window->states();
-  State& o = *states.front();
+  State& o = *states[index];
   const PriorFactor* prior = window->prior();
   std::unordered_set<const double*> in_prior;
   if (prior) {
@@ -25,7 +31,8 @@ Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estima
   }
   std::vector<FactorRef> factors;
   window->AppendPrior(&factors);
-  window->AppendImu(1, &factors);
+  if (index > 0) window->AppendImu(index, &factors);
+  if (index + 1 < states.size()) window->AppendImu(index + 1, &factors);
   std::vector<Variable> eliminated = {o.PoseVariable(), o.MotionVariable()};
   std::vector<Variable> kept_landmarks;
   for (const auto& [track, l] : window->landmarks()) {
@@ -52,6 +59,8 @@ Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estima
   if (first_estimates && prior) {
     for (size_t k = 0; k < prior->variables().size(); ++k) {
       const Variable& v = prior->variables()[k];
+      const bool landmark = !v.is_pose && v.size == 3;
+      if (landmark && !first_estimate_landmarks) continue;
       saved.emplace_back(v.values, std::vector<double>(v.values, v.values + v.size));
       std::copy(prior->x0()[k].begin(), prior->x0()[k].end(), v.values);
     }
@@ -66,7 +75,8 @@ Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estima
   std::unordered_set<const double*> touched;
   for (const FactorRef& f : usable) touched.insert(f.blocks.begin(), f.blocks.end());
   std::vector<Variable> dense = eliminated;
-  for (size_t i = 1; i < states.size(); ++i) {
+  for (size_t i = 0; i < states.size(); ++i) {
+    if (i == index) continue;
     if (touched.count(states[i]->pose)) dense.push_back(states[i]->PoseVariable());
     if (touched.count(states[i]->motion)) dense.push_back(states[i]->MotionVariable());
   }

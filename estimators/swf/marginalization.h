@@ -36,6 +36,32 @@
 /// are invariant to them), so H* N = 0 and the prior gains no information along them (tested).
 /// Without it (false) each factor is linearized at the current values, which move between
 /// marginalizations, and the null spaces of the pieces of H* disagree.
+///
+/// Landmarks at their current values (first_estimates with first_estimate_landmarks false).
+/// Only the states of p are set to their x0_p; every landmark, in p or not, is linearized at its
+/// current value, and the new prior's x0 for it is that value. p itself is linear in its
+/// variables, r_p(x) = r0_p + J_p (x [-] x0_p), so evaluating it at another point of a landmark
+/// changes r_p but not J_p: p still enters H* exactly, as its own quadratic. What changes is the
+/// point at which the new sightings' Jacobians about the landmark are taken: a landmark enters
+/// the prior with its first sighting's marginalization, often right after its triangulation
+/// from a few frames, when its depth can be off by tens of percent; with FEJ every later
+/// sighting's information about it is taken at that depth for its whole track. The price: the
+/// landmark coordinates move with a global translation and yaw (the anchor poses are constants),
+/// so the pieces of H* no longer share one null space along those directions (second order in
+/// the landmark's move, as without FEJ).
+///
+/// A non-keyframe (marginalize_non_keyframes; MarginalizeStateKeepingLandmarks with a state n
+/// that has a predecessor p and a successor m in the window). F_n is the prior p (whatever it
+/// reads: it passes through the Schur complement unchanged where it does not touch n), the IMU
+/// factors p -> n and n -> m, and every sighting made in n. m = (pose_n, motion_n, the landmarks
+/// read by F_n that no other state sees), k = the rest of what F_n reads: then p, m, the
+/// landmarks n saw that other states also see, and the prior's variables. The new prior is the
+/// same Schur complement H*, b*. It is exact in the same sense as for the oldest state: the
+/// IMU factors p -> n -> m, marginalized at one point, are the information about (x_p, x_m)
+/// that the one merged factor p -> m would carry to first order, and n's sightings, which
+/// Window::DropNewest would drop, are in H* as well. The window then holds no IMU factor between
+/// p and m (the prior links them), and the prior reads the newest state m, which it constrains
+/// from then on (so m, too, is marginalized, not dropped, if it is no keyframe).
 #pragma once
 
 #include <cstdint>
@@ -56,6 +82,14 @@ struct Marginalized {
 /// Marginalizes the oldest state of `window` (file comment); the window is not changed (pass
 /// `eliminated` to Window::RemoveOldest, then the prior to Window::SetPrior). A factor that
 /// cannot be evaluated at the linearization point is left out.
-Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estimates);
+Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estimates,
+                                               bool first_estimate_landmarks = true);
+
+/// Marginalizes state `index` of `window` (file comment: the oldest for index 0, a non-keyframe
+/// for 0 < index < states - 1); the window is not changed (pass `eliminated` to
+/// Window::RemoveState, then the prior to Window::SetPrior). For index 0 the same as
+/// MarginalizeOldestKeepingLandmarks.
+Marginalized MarginalizeStateKeepingLandmarks(Window* window, size_t index, bool first_estimates,
+                                              bool first_estimate_landmarks = true);
 
 }  // namespace viomc::estimators::swf

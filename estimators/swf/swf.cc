@@ -72,6 +72,9 @@ class Swf::Impl {
 
  private:
   void RemoveOldest();
+  /// Marginalizes the second-newest state, a non-keyframe, into the prior (landmarks in the
+  /// prior; marginalization.h).
+  void MarginalizeNonKeyframe();
   void ReanchorLeaving();
   std::unique_ptr<PriorFactor> MarginalizeOldest();
   void AddState(int64_t t_ns, std::vector<ImuStep> steps);
@@ -121,8 +124,8 @@ void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 
 void Swf::Impl::RemoveOldest() {
   if (options_.landmarks_in_prior) {
-    Marginalized m =
-        MarginalizeOldestKeepingLandmarks(window_.get(), options_.first_estimate_jacobians);
+    Marginalized m = MarginalizeOldestKeepingLandmarks(
+        window_.get(), options_.first_estimate_jacobians, options_.first_estimate_landmarks);
     window_->RemoveOldest(&m.eliminated);
     window_->SetPrior(std::move(m.prior));
     return;
@@ -136,6 +139,15 @@ void Swf::Impl::RemoveOldest() {
   } else {
     window_->problem().SetParameterBlockConstant(window_->states().front()->pose);
   }
+}
+
+void Swf::Impl::MarginalizeNonKeyframe() {
+  const size_t n = window_->states().size() - 2;
+  Marginalized m =
+      MarginalizeStateKeepingLandmarks(window_.get(), n, options_.first_estimate_jacobians,
+                                       options_.first_estimate_landmarks);
+  window_->RemoveState(n, m.eliminated);
+  window_->SetPrior(std::move(m.prior));
 }
 
 void Swf::Impl::ReanchorLeaving() {
@@ -467,12 +479,22 @@ void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   State* newest = window_->states().back().get();
   const bool attach = !newest->has_frame && f.t_ns == newest->t_ns;
   if (!attach && f.t_ns <= newest->t_ns) return;  // out of order or repeated: ignored
+  // With marginalize_non_keyframes a non-keyframe newest state stays for this frame's solve and
+  // is marginalized after it (so the window holds one state more meanwhile).
+  bool marginalize_previous = false;
   if (!attach) {
     std::vector<ImuStep> merged;
-    if (window_->states().size() >= 2 && !newest->keyframe && !window_->InPrior(*newest)) {
-      merged = window_->DropNewest();
+    if (window_->states().size() >= 2 && !newest->keyframe) {
+      if (options_.marginalize_non_keyframes) {
+        marginalize_previous = true;
+      } else if (!window_->InPrior(*newest)) {
+        merged = window_->DropNewest();
+      }
     }
-    while (static_cast<int>(window_->states().size()) >= options_.window_size) RemoveOldest();
+    while (static_cast<int>(window_->states().size()) - (marginalize_previous ? 1 : 0) >=
+           options_.window_size) {
+      RemoveOldest();
+    }
     AddState(f.t_ns, std::move(merged));
   }
   window_->AddSightings(f);
@@ -481,6 +503,7 @@ void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   const int iterations = Solve();
   const double solve_time = Seconds(solve_start);
   Gate();
+  if (marginalize_previous) MarginalizeNonKeyframe();
   Relinearize();
   UpdateLatest();
   DecideKeyframe();

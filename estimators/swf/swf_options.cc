@@ -36,6 +36,15 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
          &O::first_estimate_jacobians,
          {},
          "with landmarks-in-prior: linearize what enters the prior at its first estimates"},
+        {"first-estimate-landmarks",
+         &O::first_estimate_landmarks,
+         {},
+         "with first-estimate-jacobians: the landmarks too (false: the states only)"},
+        {"marginalize-non-keyframes",
+         &O::marginalize_non_keyframes,
+         {},
+         "with landmarks-in-prior: a non-keyframe's state is marginalized into the prior with "
+         "its sightings (false: its sightings are dropped)"},
         {"min-track-views", &O::min_track_views, InRange(2, 100),
          "window sightings before a track is triangulated"},
     };
@@ -70,6 +79,10 @@ bool SwfOptions::IsValid(std::string* why) const {
   if (!core::CheckOptions(Table(), *this, why)) return false;
   if (landmarks_in_prior && !marginalize) {
     if (why) *why = "landmarks-in-prior needs marginalize true";
+    return false;
+  }
+  if (marginalize_non_keyframes && !landmarks_in_prior) {
+    if (why) *why = "marginalize-non-keyframes needs landmarks-in-prior true";
     return false;
   }
   return CheckDepthRange(min_depth, max_depth, why);

@@ -42,6 +42,15 @@ struct SwfOptions {
   /// prior's linearization point for every variable already in it (first-estimate Jacobians,
   /// marginalization.h); false: at the current values.
   bool first_estimate_jacobians = true;
+  /// With first_estimate_jacobians: the landmarks in the prior are held at their first
+  /// estimates too. false: only the states are; a landmark's new sightings enter the prior
+  /// linearized at its current value (marginalization.h, "Landmarks at their current values").
+  bool first_estimate_landmarks = true;
+  /// With landmarks_in_prior: a frame that does not become a keyframe is not dropped; after the
+  /// next frame's solve its state is marginalized into the prior with its sightings and both
+  /// its IMU factors (swf.h, "Non-keyframes"; marginalization.h). false: its sightings are
+  /// dropped and its IMU interval merged into the next one.
+  bool marginalize_non_keyframes = false;
   int min_track_views = 3;        ///< window sightings a track needs to be triangulated, [2, 100]
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0

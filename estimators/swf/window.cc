@@ -220,6 +220,36 @@ void Window::RemoveOldest(const std::vector<int64_t>* eliminated) {
   states_.pop_front();
 }
 
+void Window::RemoveState(size_t i, const std::vector<int64_t>& eliminated) {
+  if (i == 0) {
+    RemoveOldest(&eliminated);
+    return;
+  }
+  State& n = *states_[i];
+  State& next = *states_[i + 1];
+  SetPrior(nullptr);
+  for (const auto& [track, uv] : n.sightings) {
+    const auto it = landmarks_.find(track);
+    if (it != landmarks_.end()) RemoveSightingIn(it->second.get(), n.id);
+  }
+  for (int64_t track : eliminated) RemoveLandmark(track);
+  RemoveResidual(n.imu_block);
+  n.imu_block = nullptr;
+  RemoveResidual(next.imu_block);
+  next.imu_block = nullptr;
+  next.imu.reset();
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    auto& v = it->second;
+    v.erase(std::remove_if(v.begin(), v.end(),
+                           [&](const PendingSighting& p) { return p.state_id == n.id; }),
+            v.end());
+    it = v.empty() ? pending_.erase(it) : std::next(it);
+  }
+  problem_->RemoveParameterBlock(n.pose);
+  problem_->RemoveParameterBlock(n.motion);
+  states_.erase(states_.begin() + static_cast<std::ptrdiff_t>(i));
+}
+
 void Window::AddSightings(const core::FeatureFrame& f) {
   State& n = *states_.back();
   n.has_frame = true;

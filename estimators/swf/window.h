@@ -113,6 +113,11 @@ class Window {
   /// prior, swf.h): the landmarks removed are exactly those tracks, and every other landmark
   /// stays (it only loses its sighting in the oldest state).
   void RemoveOldest(const std::vector<int64_t>* eliminated = nullptr);
+  /// Removes state i after MarginalizeStateKeepingLandmarks (landmarks in the prior): the prior,
+  /// its sightings, the landmarks of `eliminated`, the IMU factors into and out of it, its
+  /// pending sightings and its blocks; every other landmark stays. For i = 0 RemoveOldest;
+  /// otherwise i must have a successor, which is then left without an IMU factor.
+  void RemoveState(size_t i, const std::vector<int64_t>& eliminated);
   /// The tracks of the landmarks anchored in state `state_id`.
   std::vector<int64_t> AnchoredIn(int64_t state_id) const;
 

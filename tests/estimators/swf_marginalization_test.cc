@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <map>
 
@@ -188,6 +190,120 @@ TEST(SwfMarginalization, ThePriorIsTheMarginalOfTheBatchInformation) {
   EXPECT_LT(db.cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, (d.asDiagonal() * marginal.b).norm()));
   // Rules out a vacuous comparison: the prior carries most of what the kept states know.
   EXPECT_GT((d.asDiagonal() * marginal.H * d.asDiagonal()).cwiseAbs().maxCoeff(), 0.5);
+}
+
+TEST(SwfMarginalization, ANonKeyframesPriorIsTheMarginalOfTheBatchInformation) {
+  // As above, but a state inside the window leaves first, as a non-keyframe does
+  // (marginalize_non_keyframes): state 2 with the prior, both its IMU factors 1 -> 2 -> 3 and
+  // its sightings, then the oldest state 0. Every point state 2 sees is seen by other states, so
+  // no landmark leaves; the batch eliminates states 0 and 2 only. Same tolerances (1e-6 in the
+  // Jacobi-scaled equations) and the same reasoning: one linearization point, linear-Gaussian
+  // there, so only rounding and the prior's eigenvalue floor separate the two, while a factor
+  // counted twice or dropped (the IMU factor 2 -> 3 left in the window, a sighting of state 2
+  // dropped as Window::DropNewest does) changes scaled entries by O(1).
+  Scene scene(DiagonalPrior());
+  Window& w = scene.window;
+  const double* leaving[4] = {w.states()[0]->pose, w.states()[0]->motion, w.states()[2]->pose,
+                              w.states()[2]->motion};
+  std::vector<Variable> batch_dense, kept;
+  for (const Variable& v : WindowVariables(w)) {
+    const bool leaves = std::find(std::begin(leaving), std::end(leaving), v.values) !=
+                        std::end(leaving);
+    (leaves ? batch_dense : kept).push_back(v);
+  }
+  ASSERT_EQ(batch_dense.size(), 4u);
+  batch_dense.insert(batch_dense.end(), kept.begin(), kept.end());
+  NormalEquations batch, sequential;
+  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), batch_dense, {}, &batch));
+  const NormalEquations marginal = factors::SchurComplement(batch, 4);
+
+  const int64_t id2 = w.states()[2]->id;
+  Marginalized m = MarginalizeStateKeepingLandmarks(&w, 2, true);
+  ASSERT_NE(m.prior, nullptr);
+  EXPECT_TRUE(m.eliminated.empty());
+  w.RemoveState(2, m.eliminated);
+  w.SetPrior(std::move(m.prior));
+  ASSERT_EQ(w.states().size(), 4u);
+  EXPECT_EQ(w.FindState(id2), nullptr);
+  EXPECT_EQ(w.states()[2]->imu_block, nullptr);  // 1 -> 3: held by the prior only
+  EXPECT_NE(w.states()[3]->imu_block, nullptr);
+  for (const auto& [track, l] : w.landmarks()) {
+    for (const Sighting& s : l->sightings) EXPECT_NE(s.state_id, id2);
+  }
+  // The prior reads state 0 (the start prior), states 1 and 3 and the landmarks state 2 saw.
+  EXPECT_TRUE(w.InPrior(*w.states()[0]));
+  EXPECT_TRUE(w.InPrior(*w.states()[1]));
+  EXPECT_TRUE(w.InPrior(*w.states()[2]));
+  EXPECT_FALSE(w.InPrior(*w.states()[3]));
+  for (int k = 0; k < kPoints; ++k) {
+    EXPECT_EQ(w.InPrior(*w.landmarks().at(k)), static_cast<bool>(kSeen[k] >> 2 & 1)) << k;
+  }
+  EXPECT_TRUE(scene.MarginalizeOldest(true).empty());
+  ASSERT_EQ(w.states().size(), 3u);
+
+  const std::vector<Variable> now = WindowVariables(w);
+  ASSERT_EQ(now.size(), kept.size());
+  for (size_t i = 0; i < now.size(); ++i) ASSERT_EQ(now[i].values, kept[i].values);
+  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), kept, {}, &sequential));
+  ASSERT_EQ(marginal.Dim(), sequential.Dim());
+  const Eigen::VectorXd d = factors::JacobiScaling(marginal.H);
+  const Eigen::MatrixXd dH = d.asDiagonal() * (sequential.H - marginal.H) * d.asDiagonal();
+  const Eigen::VectorXd db = d.asDiagonal() * (sequential.b - marginal.b);
+  EXPECT_LT(dH.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(db.cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, (d.asDiagonal() * marginal.b).norm()));
+  EXPECT_GT((d.asDiagonal() * marginal.H * d.asDiagonal()).cwiseAbs().maxCoeff(), 0.5);
+}
+
+TEST(SwfMarginalization, LandmarksAtTheirCurrentValuesStatesAtTheirFirstEstimates) {
+  // first_estimate_landmarks false: the factors entering the second prior are linearized at the
+  // first prior's x0 for its states and at the current values for its landmarks (which moved
+  // in between), and the new prior's x0 for those landmarks is their current value; with true,
+  // at the first prior's x0 for both. Checked against the same marginalization without first
+  // estimates after the states alone were put back at their x0 by hand: the same inputs, so
+  // the same prior to the last bit.
+  for (const bool fej_landmarks : {true, false}) {
+    Scene scene(DiagonalPrior()), by_hand(DiagonalPrior());
+    std::map<const double*, std::vector<double>> x0_first;
+    for (Scene* sc : {&scene, &by_hand}) {
+      Window& w = sc->window;
+      sc->MarginalizeOldest(true);
+      for (const auto& s : w.states()) s->motion[0] += 0.05;
+      for (const auto& [track, l] : w.landmarks()) l->inverse_depth[2] *= 1.1;
+    }
+    for (size_t k = 0; k < scene.window.prior()->variables().size(); ++k) {
+      x0_first[scene.window.prior()->variables()[k].values] = scene.window.prior()->x0()[k];
+    }
+    Marginalized m = MarginalizeOldestKeepingLandmarks(&scene.window, true, fej_landmarks);
+    ASSERT_NE(m.prior, nullptr);
+    int landmarks = 0;
+    for (size_t k = 0; k < m.prior->variables().size(); ++k) {
+      const Variable& v = m.prior->variables()[k];
+      const auto it = x0_first.find(v.values);
+      if (it == x0_first.end() || v.is_pose || v.size != 3) continue;  // landmarks of both
+      ++landmarks;
+      const std::vector<double> now(v.values, v.values + v.size);
+      EXPECT_EQ(m.prior->x0()[k], fej_landmarks ? it->second : now);
+      EXPECT_NE(it->second, now);
+    }
+    EXPECT_GE(landmarks, 3);
+
+    // By hand: the first prior's variables (states, and with fej_landmarks its landmarks too)
+    // set to its x0, then no first estimates.
+    const PriorFactor& p = *by_hand.window.prior();
+    std::vector<std::pair<double*, std::vector<double>>> saved;
+    for (size_t k = 0; k < p.variables().size(); ++k) {
+      const Variable& v = p.variables()[k];
+      if (!fej_landmarks && !v.is_pose && v.size == 3) continue;
+      saved.emplace_back(v.values, std::vector<double>(v.values, v.values + v.size));
+      std::copy(p.x0()[k].begin(), p.x0()[k].end(), v.values);
+    }
+    Marginalized h = MarginalizeOldestKeepingLandmarks(&by_hand.window, false);
+    ASSERT_NE(h.prior, nullptr);
+    ASSERT_EQ(h.prior->J().rows(), m.prior->J().rows());
+    ASSERT_EQ(h.prior->J().cols(), m.prior->J().cols());
+    EXPECT_EQ((h.prior->J() - m.prior->J()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((h.prior->r0() - m.prior->r0()).cwiseAbs().maxCoeff(), 0.0);
+  }
 }
 
 /// The tangent of the global motion x -> (Rz(a) R, Rz(a) T + t, Rz(a) V, b_g, b_a; points

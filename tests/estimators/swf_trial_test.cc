@@ -247,6 +247,17 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
     EXPECT_EQ(std::string(e.what()).rfind("--swf.landmarks-in-prior needs marginalize", 0), 0u)
         << e.what();
   }
+  options = EstimatorOptions{};
+  options.swf.marginalize_non_keyframes = true;  // needs a prior that holds landmarks
+  try {
+    MakeEstimator("swf", SensorModel{}, options);
+    FAIL() << "marginalize-non-keyframes without landmarks-in-prior accepted";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "--swf.marginalize-non-keyframes needs landmarks-in-prior", 0),
+              0u)
+        << e.what();
+  }
 }
 
 TEST(SwfCli, RunWritesTheEkfFilesAndTheSolverLog) {
