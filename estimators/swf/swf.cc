@@ -72,9 +72,9 @@ class Swf::Impl {
 
  private:
   void RemoveOldest();
-  /// Marginalizes the second-newest state, a non-keyframe, into the prior (landmarks in the
-  /// prior; marginalization.h).
-  void MarginalizeNonKeyframe();
+  /// Marginalizes into the prior every non-keyframe state at least non_keyframe_lag states
+  /// behind the newest (landmarks in the prior; marginalization.h).
+  void MarginalizeNonKeyframes();
   void ReanchorLeaving();
   std::unique_ptr<PriorFactor> MarginalizeOldest();
   void AddState(int64_t t_ns, std::vector<ImuStep> steps);
@@ -141,13 +141,36 @@ void Swf::Impl::RemoveOldest() {
   }
 }
 
-void Swf::Impl::MarginalizeNonKeyframe() {
-  const size_t n = window_->states().size() - 2;
-  Marginalized m =
-      MarginalizeStateKeepingLandmarks(window_.get(), n, options_.first_estimate_jacobians,
-                                       options_.first_estimate_landmarks);
-  window_->RemoveState(n, m.eliminated);
-  window_->SetPrior(std::move(m.prior));
+void Swf::Impl::MarginalizeNonKeyframes() {
+  const auto& states = window_->states();
+  for (size_t i = 1; i + options_.non_keyframe_lag < states.size();) {
+    if (states[i]->keyframe) {
+      ++i;
+      continue;
+    }
+    if (options_.non_keyframe_prior_landmarks_only) {
+      // Its sightings of landmarks not yet in the prior are dropped, as Window::DropNewest
+      // drops them (with a landmark left with fewer than two sightings).
+      const State& n = *states[i];
+      std::vector<int64_t> young;
+      for (const auto& [track, l] : window_->landmarks()) {
+        if (!window_->InPrior(*l)) young.push_back(track);
+      }
+      for (int64_t track : young) {
+        Landmark* l = window_->landmarks().at(track).get();
+        const size_t before = l->sightings.size();
+        window_->RemoveSightingIn(l, n.id);
+        if (l->sightings.size() < before && l->sightings.size() < 2) {
+          window_->RemoveLandmark(track);
+        }
+      }
+    }
+    Marginalized m =
+        MarginalizeStateKeepingLandmarks(window_.get(), i, options_.first_estimate_jacobians,
+                                         options_.first_estimate_landmarks);
+    window_->RemoveState(i, m.eliminated);
+    window_->SetPrior(std::move(m.prior));
+  }
 }
 
 void Swf::Impl::ReanchorLeaving() {
@@ -455,7 +478,13 @@ void Swf::Impl::DecideKeyframe() {
   State& n = *states.back();
   n.keyframe = true;
   if (options_.min_keyframe_parallax_px <= 0.0 || states.size() < 2) return;
-  const State& p = *states[states.size() - 2];
+  // Against the newest keyframe before it: the previous state, but with non-keyframes waiting
+  // to be marginalized (non_keyframe_lag > 1) the newest earlier state that is a keyframe.
+  size_t previous = states.size() - 2;
+  if (options_.marginalize_non_keyframes) {
+    while (previous > 0 && !states[previous]->keyframe) --previous;
+  }
+  const State& p = *states[previous];
   if (core::ToSeconds(n.t_ns - p.t_ns) >= options_.max_keyframe_interval_s) return;
   const core::Pose g_sc_n = factors::GetPose(n.pose) * sensors_.g_bc;
   const core::Pose g_sc_p = factors::GetPose(p.pose) * sensors_.g_bc;
@@ -479,20 +508,19 @@ void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   State* newest = window_->states().back().get();
   const bool attach = !newest->has_frame && f.t_ns == newest->t_ns;
   if (!attach && f.t_ns <= newest->t_ns) return;  // out of order or repeated: ignored
-  // With marginalize_non_keyframes a non-keyframe newest state stays for this frame's solve and
-  // is marginalized after it (so the window holds one state more meanwhile).
-  bool marginalize_previous = false;
+  // With marginalize_non_keyframes a non-keyframe stays for non_keyframe_lag more frames'
+  // solves and is marginalized after the last of them (so the window holds up to that many
+  // states more meanwhile).
   if (!attach) {
     std::vector<ImuStep> merged;
-    if (window_->states().size() >= 2 && !newest->keyframe) {
-      if (options_.marginalize_non_keyframes) {
-        marginalize_previous = true;
-      } else if (!window_->InPrior(*newest)) {
-        merged = window_->DropNewest();
-      }
+    int waiting = 0;
+    if (options_.marginalize_non_keyframes) {
+      for (const auto& s : window_->states()) waiting += !s->keyframe;
+    } else if (window_->states().size() >= 2 && !newest->keyframe &&
+               !window_->InPrior(*newest)) {
+      merged = window_->DropNewest();
     }
-    while (static_cast<int>(window_->states().size()) - (marginalize_previous ? 1 : 0) >=
-           options_.window_size) {
+    while (static_cast<int>(window_->states().size()) - waiting >= options_.window_size) {
       RemoveOldest();
     }
     AddState(f.t_ns, std::move(merged));
@@ -503,7 +531,7 @@ void Swf::Impl::AddFrame(const core::FeatureFrame& f) {
   const int iterations = Solve();
   const double solve_time = Seconds(solve_start);
   Gate();
-  if (marginalize_previous) MarginalizeNonKeyframe();
+  if (options_.marginalize_non_keyframes) MarginalizeNonKeyframes();
   Relinearize();
   UpdateLatest();
   DecideKeyframe();

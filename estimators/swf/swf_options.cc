@@ -45,6 +45,14 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
          {},
          "with landmarks-in-prior: a non-keyframe's state is marginalized into the prior with "
          "its sightings (false: its sightings are dropped)"},
+        {"non-keyframe-lag", &O::non_keyframe_lag, InRange(1, 100),
+         "with marginalize-non-keyframes: marginalize a non-keyframe after this many later "
+         "frames"},
+        {"non-keyframe-prior-landmarks-only",
+         &O::non_keyframe_prior_landmarks_only,
+         {},
+         "with marginalize-non-keyframes: marginalize only its sightings of landmarks already "
+         "in the prior (drop the others)"},
         {"min-track-views", &O::min_track_views, InRange(2, 100),
          "window sightings before a track is triangulated"},
     };

@@ -51,6 +51,15 @@ struct SwfOptions {
   /// its IMU factors (swf.h, "Non-keyframes"; marginalization.h). false: its sightings are
   /// dropped and its IMU interval merged into the next one.
   bool marginalize_non_keyframes = false;
+  /// With marginalize_non_keyframes: a non-keyframe is marginalized after this many later
+  /// frames' solves (1: after the next frame's), [1, 100]. Its sightings are then linearized
+  /// at estimates that have seen that many more frames.
+  int non_keyframe_lag = 1;
+  /// With marginalize_non_keyframes: only a non-keyframe's sightings of landmarks already in
+  /// the prior are marginalized; its sightings of the others are dropped (as without
+  /// marginalize_non_keyframes). Those landmarks entered the prior when an old keyframe that
+  /// saw them left, so their first estimates have seen the window.
+  bool non_keyframe_prior_landmarks_only = false;
   int min_track_views = 3;        ///< window sightings a track needs to be triangulated, [2, 100]
   double min_parallax_deg = 1.0;  ///< two-view triangulation parallax, deg, (0, 90)
   double min_depth = 0.1;         ///< nearest accepted landmark depth, m, > 0

@@ -220,6 +220,44 @@ TEST(SwfWindow, LandmarksInThePriorOutliveTheirAnchor) {
   ExpectLandmarksOutliveTheirAnchor(options, kept);
 }
 
+TEST(SwfWindow, NonKeyframesWaitTheirLagThenLeaveIntoThePrior) {
+  // marginalize_non_keyframes: a non-keyframe is not dropped by the next frame but stays for
+  // non_keyframe_lag frames' solves, so with lag L the window holds at most K + L - 1 states
+  // after a frame (K keyframes and newest as without it, plus the L - 1 non-keyframes waiting)
+  // and, with L > 1, more than K at times; with L = 1 never more than K. 3 s of the default
+  // world, 30 landmarks (the prior's dense landmark block is slow).
+  for (const int lag : {1, 3}) {
+    SwfOptions options;
+    options.max_landmarks = 30;
+    options.landmarks_in_prior = true;
+    options.marginalize_non_keyframes = true;
+    options.non_keyframe_lag = lag;
+    const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
+    const simulation::TrialData trial =
+        simulation::MakeTrial(world, simulation::TrialOptions{}, {});
+    Swf swf(experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
+    swf.Initialize(simulation::GroundTruth(world, trial.imu)[0],
+                   experiments::RunOptions{}.Prior());
+    int most = 0;
+    size_t frame = 0;
+    for (const core::ImuSample& s : trial.imu.samples) {
+      if (s.t_ns > 3'000'000'000) break;
+      swf.AddImu(s);
+      while (frame < trial.frames.size() && trial.frames[frame].t_ns <= s.t_ns) {
+        swf.AddFrame(trial.frames[frame++]);
+        most = std::max(most, swf.WindowStates());
+        ASSERT_TRUE(swf.Latest().x.T_sb.allFinite());
+      }
+    }
+    EXPECT_LE(most, options.window_size + lag - 1) << "lag " << lag;
+    if (lag == 1) {
+      EXPECT_EQ(most, options.window_size);
+    } else {
+      EXPECT_GT(most, options.window_size);
+    }
+  }
+}
+
 TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
   EXPECT_NE(std::find(EstimatorNames().begin(), EstimatorNames().end(), "swf"),
             EstimatorNames().end());
