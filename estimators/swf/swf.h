@@ -45,7 +45,18 @@
 /// still see stay as variables of the new prior (never removed while it reads them), which then
 /// couples them with the states, so the solver eliminates only the landmarks outside the prior
 /// first (Solve) and the covariance treats those in it as dense variables. With
-/// first_estimate_jacobians the marginalized factors are linearized at the prior's points.
+/// first_estimate_jacobians the marginalized factors are linearized at the prior's points
+/// (with first_estimate_landmarks false: only the states are; the landmarks at their values).
+///
+/// Non-keyframes (marginalize_non_keyframes, with landmarks in the prior): a newest state that
+/// is no keyframe is not replaced by the next frame. It stays in the window, with its IMU
+/// factor and the next frame's (no merged interval), for non_keyframe_lag more frames' solves
+/// (the window then holds up to that many states beyond K), and after the last of them it is
+/// marginalized into the prior with the prior, both its IMU factors and its sightings
+/// (marginalization.h, "A non-keyframe"); the states before and after it are then linked by the
+/// prior alone. Keyframes are judged against the newest keyframe. With
+/// non_keyframe_prior_landmarks_only its sightings of landmarks not yet in the prior are
+/// dropped first. Its pending sightings (tracks not yet triangulated) leave with it.
 #pragma once
 
 #include <memory>
