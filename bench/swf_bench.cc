@@ -7,6 +7,10 @@
 ///                           40 s with the most residual blocks, solved again from the values
 ///                           its frame's solve started from
 ///   BM_SwfTrial/K           a whole 80 s trial of the default world at sigma_px = 1, window K
+///   BM_SwfDesign/NAME       the same trial (window 10) for the designs of issue 16 measured in
+///                           docs/swf.md: landmarks in the prior (lip), and lip with every frame
+///                           a keyframe, 3 deg triangulation parallax and FEJ for the prior's
+///                           states only (lip_kf0), so that each design's CPU sits next to its ATE
 ///
 /// Counters: solver_iterations (solver iterations per solve, or per frame for a trial), states,
 /// landmarks and residual_blocks of the window (after the frame).
@@ -116,6 +120,35 @@ void BM_SwfTrial(benchmark::State& state) {
   state.counters["residual_blocks"] = blocks / frames;
 }
 BENCHMARK(BM_SwfTrial)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_SwfDesign(benchmark::State& state, const estimators::swf::SwfOptions& swf) {
+  estimators::EstimatorOptions options;
+  options.swf = swf;
+  experiments::TrialRecord r;
+  for (auto _ : state) {
+    r = experiments::RunTrial(DefaultWorld(), DefaultTrial(), "swf", Sensors(), options,
+                              experiments::RunOptions{});
+    benchmark::DoNotOptimize(r.estimates.data());
+  }
+  const double frames = static_cast<double>(std::max<int64_t>(1, r.stats.frames));
+  state.counters["solver_iterations"] = static_cast<double>(r.stats.solver_iterations) / frames;
+  state.counters["landmarks"] = r.stats.FeaturesInStateMean();
+}
+
+/// Landmarks in the prior (--swf.landmarks-in-prior true), optionally with every frame a keyframe,
+/// 3 deg of triangulation parallax and FEJ for the prior's states only.
+estimators::swf::SwfOptions Design(bool every_frame) {
+  estimators::swf::SwfOptions o;
+  o.landmarks_in_prior = true;
+  if (every_frame) {
+    o.min_keyframe_parallax_px = 0.0;
+    o.min_parallax_deg = 3.0;
+    o.first_estimate_landmarks = false;
+  }
+  return o;
+}
+BENCHMARK_CAPTURE(BM_SwfDesign, lip, Design(false))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_SwfDesign, lip_kf0, Design(true))->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace viomc
