@@ -102,9 +102,8 @@ void BM_SwfWindowSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_SwfWindowSolve)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
 
-void BM_SwfTrial(benchmark::State& state) {
-  estimators::EstimatorOptions options;
-  options.swf.window_size = static_cast<int>(state.range(0));
+/// Runs the default 80 s trial with `options` for every iteration and sets the counters.
+void RunSwfTrials(benchmark::State& state, const estimators::EstimatorOptions& options) {
   experiments::TrialRecord r;
   for (auto _ : state) {
     r = experiments::RunTrial(DefaultWorld(), DefaultTrial(), "swf", Sensors(), options,
@@ -119,20 +118,18 @@ void BM_SwfTrial(benchmark::State& state) {
   state.counters["landmarks"] = r.stats.FeaturesInStateMean();
   state.counters["residual_blocks"] = blocks / frames;
 }
+
+void BM_SwfTrial(benchmark::State& state) {
+  estimators::EstimatorOptions options;
+  options.swf.window_size = static_cast<int>(state.range(0));
+  RunSwfTrials(state, options);
+}
 BENCHMARK(BM_SwfTrial)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_SwfDesign(benchmark::State& state, const estimators::swf::SwfOptions& swf) {
   estimators::EstimatorOptions options;
   options.swf = swf;
-  experiments::TrialRecord r;
-  for (auto _ : state) {
-    r = experiments::RunTrial(DefaultWorld(), DefaultTrial(), "swf", Sensors(), options,
-                              experiments::RunOptions{});
-    benchmark::DoNotOptimize(r.estimates.data());
-  }
-  const double frames = static_cast<double>(std::max<int64_t>(1, r.stats.frames));
-  state.counters["solver_iterations"] = static_cast<double>(r.stats.solver_iterations) / frames;
-  state.counters["landmarks"] = r.stats.FeaturesInStateMean();
+  RunSwfTrials(state, options);
 }
 
 /// Landmarks in the prior (--swf.landmarks-in-prior true), optionally with every frame a keyframe,

@@ -208,16 +208,20 @@ void Window::RemoveOldest(const std::vector<int64_t>* eliminated) {
   RemoveResidual(next.imu_block);
   next.imu_block = nullptr;
   next.imu.reset();
+  RemovePendingAndBlocks(o);
+  states_.pop_front();
+}
+
+void Window::RemovePendingAndBlocks(const State& s) {
   for (auto it = pending_.begin(); it != pending_.end();) {
     auto& v = it->second;
     v.erase(std::remove_if(v.begin(), v.end(),
-                           [&](const PendingSighting& p) { return p.state_id == o.id; }),
+                           [&](const PendingSighting& p) { return p.state_id == s.id; }),
             v.end());
     it = v.empty() ? pending_.erase(it) : std::next(it);
   }
-  problem_->RemoveParameterBlock(o.pose);
-  problem_->RemoveParameterBlock(o.motion);
-  states_.pop_front();
+  problem_->RemoveParameterBlock(s.pose);
+  problem_->RemoveParameterBlock(s.motion);
 }
 
 void Window::RemoveState(size_t i, const std::vector<int64_t>& eliminated) {
@@ -238,15 +242,7 @@ void Window::RemoveState(size_t i, const std::vector<int64_t>& eliminated) {
   RemoveResidual(next.imu_block);
   next.imu_block = nullptr;
   next.imu.reset();
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    auto& v = it->second;
-    v.erase(std::remove_if(v.begin(), v.end(),
-                           [&](const PendingSighting& p) { return p.state_id == n.id; }),
-            v.end());
-    it = v.empty() ? pending_.erase(it) : std::next(it);
-  }
-  problem_->RemoveParameterBlock(n.pose);
-  problem_->RemoveParameterBlock(n.motion);
+  RemovePendingAndBlocks(n);
   states_.erase(states_.begin() + static_cast<std::ptrdiff_t>(i));
 }
 

@@ -176,6 +176,9 @@ class Window {
   }
   /// The IMU factor's blocks into state i: pose and motion of i - 1, then of i.
   std::vector<double*> ImuBlocks(size_t i) const;
+  /// Drops the pending sightings made in state s and removes its pose and motion blocks (the
+  /// last step of removing a state; s itself is erased by the caller).
+  void RemovePendingAndBlocks(const State& s);
 
   const SensorModel& sensors_;
   ceres::LossFunction* loss_;
