@@ -134,6 +134,27 @@ std::vector<Variable> WindowVariables(Window& window) {
   return v;
 }
 
+/// After the sequential marginalizations: the window's variables are still `kept` (same
+/// blocks), and the normal equations of everything left in it (the prior and the factors that
+/// stay) equal the batch's Schur complement `marginal` to 1e-6 in Jacobi-scaled terms (the
+/// tolerance argued in ThePriorIsTheMarginalOfTheBatchInformation). Rules out a vacuous
+/// comparison too: the prior carries most of what the kept states know.
+void ExpectWindowPriorIsTheMarginal(Window& w, const std::vector<Variable>& kept,
+                                    const NormalEquations& marginal) {
+  const std::vector<Variable> now = WindowVariables(w);
+  ASSERT_EQ(now.size(), kept.size());
+  for (size_t i = 0; i < now.size(); ++i) ASSERT_EQ(now[i].values, kept[i].values);
+  NormalEquations sequential;
+  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), kept, {}, &sequential));
+  ASSERT_EQ(marginal.Dim(), sequential.Dim());
+  const Eigen::VectorXd d = factors::JacobiScaling(marginal.H);
+  const Eigen::MatrixXd dH = d.asDiagonal() * (sequential.H - marginal.H) * d.asDiagonal();
+  const Eigen::VectorXd db = d.asDiagonal() * (sequential.b - marginal.b);
+  EXPECT_LT(dH.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(db.cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, (d.asDiagonal() * marginal.b).norm()));
+  EXPECT_GT((d.asDiagonal() * marginal.H * d.asDiagonal()).cwiseAbs().maxCoeff(), 0.5);
+}
+
 TEST(SwfMarginalization, ThePriorIsTheMarginalOfTheBatchInformation) {
   // Marginalizing states 0 and 1 one after the other (with the landmarks that leave with them)
   // and adding the factors that stay must give the same normal equations over the kept
@@ -159,7 +180,7 @@ TEST(SwfMarginalization, ThePriorIsTheMarginalOfTheBatchInformation) {
   const int leaving = static_cast<int>(batch_dense.size());
   ASSERT_EQ(leaving, 4 + 2);
   batch_dense.insert(batch_dense.end(), kept.begin(), kept.end());
-  NormalEquations batch, sequential;
+  NormalEquations batch;
   ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), batch_dense, {}, &batch));
   const NormalEquations marginal = factors::SchurComplement(batch, leaving);
 
@@ -178,18 +199,7 @@ TEST(SwfMarginalization, ThePriorIsTheMarginalOfTheBatchInformation) {
   EXPECT_EQ(prior_landmarks, 5);  // points 1, 2, 3, 4, 7: seen by 0 or 1, and by 2-4
   EXPECT_FALSE(w.InPrior(*w.landmarks().at(5)));  // seen by 2-4 only
 
-  const std::vector<Variable> now = WindowVariables(w);
-  ASSERT_EQ(now.size(), kept.size());
-  for (size_t i = 0; i < now.size(); ++i) ASSERT_EQ(now[i].values, kept[i].values);
-  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), kept, {}, &sequential));
-  ASSERT_EQ(marginal.Dim(), sequential.Dim());
-  const Eigen::VectorXd d = factors::JacobiScaling(marginal.H);
-  const Eigen::MatrixXd dH = d.asDiagonal() * (sequential.H - marginal.H) * d.asDiagonal();
-  const Eigen::VectorXd db = d.asDiagonal() * (sequential.b - marginal.b);
-  EXPECT_LT(dH.cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_LT(db.cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, (d.asDiagonal() * marginal.b).norm()));
-  // Rules out a vacuous comparison: the prior carries most of what the kept states know.
-  EXPECT_GT((d.asDiagonal() * marginal.H * d.asDiagonal()).cwiseAbs().maxCoeff(), 0.5);
+  ExpectWindowPriorIsTheMarginal(w, kept, marginal);
 }
 
 TEST(SwfMarginalization, ANonKeyframesPriorIsTheMarginalOfTheBatchInformation) {
@@ -213,7 +223,7 @@ TEST(SwfMarginalization, ANonKeyframesPriorIsTheMarginalOfTheBatchInformation) {
   }
   ASSERT_EQ(batch_dense.size(), 4u);
   batch_dense.insert(batch_dense.end(), kept.begin(), kept.end());
-  NormalEquations batch, sequential;
+  NormalEquations batch;
   ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), batch_dense, {}, &batch));
   const NormalEquations marginal = factors::SchurComplement(batch, 4);
 
@@ -241,17 +251,7 @@ TEST(SwfMarginalization, ANonKeyframesPriorIsTheMarginalOfTheBatchInformation) {
   EXPECT_TRUE(scene.MarginalizeOldest(true).empty());
   ASSERT_EQ(w.states().size(), 3u);
 
-  const std::vector<Variable> now = WindowVariables(w);
-  ASSERT_EQ(now.size(), kept.size());
-  for (size_t i = 0; i < now.size(); ++i) ASSERT_EQ(now[i].values, kept[i].values);
-  ASSERT_TRUE(factors::BuildNormalEquations(w.AllFactors(), kept, {}, &sequential));
-  ASSERT_EQ(marginal.Dim(), sequential.Dim());
-  const Eigen::VectorXd d = factors::JacobiScaling(marginal.H);
-  const Eigen::MatrixXd dH = d.asDiagonal() * (sequential.H - marginal.H) * d.asDiagonal();
-  const Eigen::VectorXd db = d.asDiagonal() * (sequential.b - marginal.b);
-  EXPECT_LT(dH.cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_LT(db.cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, (d.asDiagonal() * marginal.b).norm()));
-  EXPECT_GT((d.asDiagonal() * marginal.H * d.asDiagonal()).cwiseAbs().maxCoeff(), 0.5);
+  ExpectWindowPriorIsTheMarginal(w, kept, marginal);
 }
 
 TEST(SwfMarginalization, LandmarksAtTheirCurrentValuesStatesAtTheirFirstEstimates) {
