@@ -17,6 +17,7 @@
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 #include "tests/experiments/run_viomc.h"
+#include "tests/testing/feed_trial.h"
 #include "tests/testing/reference_run.h"
 
 namespace viomc::estimators::swf {
@@ -162,15 +163,9 @@ LandmarkCounts FeedShortTrial(const SwfOptions& options) {
   Swf swf(experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
   swf.Initialize(simulation::GroundTruth(world, trial.imu)[0], experiments::RunOptions{}.Prior());
   LandmarkCounts counts;
-  size_t frame = 0;
-  for (const core::ImuSample& s : trial.imu.samples) {
-    if (s.t_ns > 6'000'000'000) break;
-    swf.AddImu(s);
-    while (frame < trial.frames.size() && trial.frames[frame].t_ns <= s.t_ns) {
-      swf.AddFrame(trial.frames[frame++]);
-      counts.most_in_window = std::max(counts.most_in_window, swf.WindowLandmarks());
-    }
-  }
+  testing::FeedTrialUntil(trial, 6'000'000'000, &swf, [&] {
+    counts.most_in_window = std::max(counts.most_in_window, swf.WindowLandmarks());
+  });
   counts.initialized = swf.Stats().features_initialized;
   return counts;
 }
@@ -239,16 +234,10 @@ TEST(SwfWindow, NonKeyframesWaitTheirLagThenLeaveIntoThePrior) {
     swf.Initialize(simulation::GroundTruth(world, trial.imu)[0],
                    experiments::RunOptions{}.Prior());
     int most = 0;
-    size_t frame = 0;
-    for (const core::ImuSample& s : trial.imu.samples) {
-      if (s.t_ns > 3'000'000'000) break;
-      swf.AddImu(s);
-      while (frame < trial.frames.size() && trial.frames[frame].t_ns <= s.t_ns) {
-        swf.AddFrame(trial.frames[frame++]);
-        most = std::max(most, swf.WindowStates());
-        ASSERT_TRUE(swf.Latest().x.T_sb.allFinite());
-      }
-    }
+    testing::FeedTrialUntil(trial, 3'000'000'000, &swf, [&] {
+      most = std::max(most, swf.WindowStates());
+      ASSERT_TRUE(swf.Latest().x.T_sb.allFinite());
+    });
     EXPECT_LE(most, options.window_size + lag - 1) << "lag " << lag;
     if (lag == 1) {
       EXPECT_EQ(most, options.window_size);

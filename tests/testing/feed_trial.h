@@ -3,19 +3,22 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 
 #include "estimators/estimator.h"
 #include "simulation/scenario.h"
 
 namespace viomc::testing {
 
-/// Every IMU sample, each frame after the samples up to its time; after_frame() after each frame.
-/// Returns the number of frames fed.
+/// The IMU samples up to `until_ns` (inclusive), each frame after the samples up to its time;
+/// after_frame() after each frame. Returns the number of frames fed.
 template <typename AfterFrame>
-size_t FeedTrial(const simulation::TrialData& trial, estimators::Estimator* estimator,
-                 AfterFrame after_frame) {
+size_t FeedTrialUntil(const simulation::TrialData& trial, int64_t until_ns,
+                      estimators::Estimator* estimator, AfterFrame after_frame) {
   size_t frame = 0;
   for (const core::ImuSample& s : trial.imu.samples) {
+    if (s.t_ns > until_ns) break;
     estimator->AddImu(s);
     while (frame < trial.frames.size() && trial.frames[frame].t_ns <= s.t_ns) {
       estimator->AddFrame(trial.frames[frame++]);
@@ -23,6 +26,14 @@ size_t FeedTrial(const simulation::TrialData& trial, estimators::Estimator* esti
     }
   }
   return frame;
+}
+
+/// Every IMU sample, each frame after the samples up to its time; after_frame() after each frame.
+/// Returns the number of frames fed.
+template <typename AfterFrame>
+size_t FeedTrial(const simulation::TrialData& trial, estimators::Estimator* estimator,
+                 AfterFrame after_frame) {
+  return FeedTrialUntil(trial, std::numeric_limits<int64_t>::max(), estimator, after_frame);
 }
 
 }  // namespace viomc::testing
