@@ -4,8 +4,14 @@
 #include <unordered_set>
 #include <utility>
 
+#include <Eigen/Dense>
+#include <unordered_map>
+
+#include "core/so3.h"
 #include "estimators/factors/normal_equations.h"
+#include "estimators/factors/pose_manifold.h"
 #include "estimators/factors/schur_complement.h"
+#include "estimators/triangulation.h"
 
 namespace viomc::estimators::swf {
 
@@ -14,13 +20,85 @@ using factors::NormalEquations;
 using factors::PriorFactor;
 using factors::Variable;
 
+using core::Vec3;
+
+Eigen::MatrixXd GaugeNullSpace(const Window& window, const std::vector<Variable>& variables,
+                               const std::vector<std::vector<double>>& x) {
+  std::unordered_map<const double*, const Landmark*> landmark_of;
+  for (const auto& [track, l] : window.landmarks()) landmark_of[l->inverse_depth] = l.get();
+  int dim = 0;
+  for (const Variable& v : variables) dim += v.TangentSize();
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(dim, 4);
+  const double eps = 1e-5;
+  const core::Pose& g_bc = window.sensors().g_bc;
+  for (int g = 0; g < 4; ++g) {
+    int offset = 0;
+    for (size_t k = 0; k < variables.size(); ++k) {
+      const Variable& v = variables[k];
+      const std::vector<double>& x0 = x[k];
+      for (const double side : {1.0, -1.0}) {
+        const core::Mat3 Rz = core::Exp(Vec3(0, 0, g == 3 ? side * eps : 0.0));
+        Vec3 t = Vec3::Zero();
+        if (g < 3) t(g) = side * eps;
+        Eigen::VectorXd dx(v.TangentSize());
+        if (v.is_pose) {
+          const core::Pose p = factors::GetPose(x0.data());
+          std::vector<double> moved = x0;
+          factors::SetPose(Rz * p.R, Rz * p.T + t, moved.data());
+          factors::PoseManifold().Minus(moved.data(), x0.data(), dx.data());
+        } else if (v.size == factors::kMotionSize) {
+          dx.setZero();
+          const Vec3 V = Rz * Eigen::Map<const Vec3>(x0.data());
+          for (int i = 0; i < 3; ++i) dx(i) = V(i) - x0[i];
+        } else {
+          const Landmark* l = landmark_of.at(v.values);
+          const core::Pose g_sa = factors::GetPose(l->anchor_pose) * g_bc;
+          const Vec3 X_s = InverseDepthToPoint(Eigen::Map<const Vec3>(x0.data()), g_sa);
+          const Vec3 moved_inverse_depth = PointToInverseDepth(g_sa.Inverse() * (Rz * X_s + t));
+          for (int i = 0; i < 3; ++i) dx(i) = moved_inverse_depth(i) - x0[i];
+        }
+        N.block(offset, g, v.TangentSize(), 1) += 0.5 * side / eps * dx;
+      }
+      offset += v.TangentSize();
+    }
+  }
+  return N;
+}
+
+namespace {
+
+/// The old prior p moved to the current values of its variables with its null space carried
+/// (marginalization.h, "Transporting the prior's null space"); nullptr when it cannot be
+/// evaluated there.
+std::unique_ptr<PriorFactor> TransportedPrior(const Window& window, const PriorFactor& p) {
+  std::vector<std::vector<double>> x_lin;
+  for (const Variable& v : p.variables()) x_lin.emplace_back(v.values, v.values + v.size);
+  const Eigen::MatrixXd N_old = GaugeNullSpace(window, p.variables(), p.x0());
+  const Eigen::MatrixXd N_new = GaugeNullSpace(window, p.variables(), x_lin);
+  // N^+ = (N^T N)^-1 N^T; its four columns are independent (a translation and a rotation
+  // about gravity move the poses independently).
+  const Eigen::MatrixXd N_plus = (N_new.transpose() * N_new).ldlt().solve(N_new.transpose());
+  const Eigen::MatrixXd J = p.J() + p.J() * (N_old - N_new) * N_plus;
+  Eigen::VectorXd r(p.J().rows());
+  const std::vector<double*> blocks = p.Blocks();
+  if (!p.Evaluate(blocks.data(), r.data(), nullptr) || !J.allFinite() || !r.allFinite()) {
+    return nullptr;
+  }
+  return std::make_unique<PriorFactor>(p.variables(), J, r);  // x0: the values now
+}
+
+}  // namespace
+
 Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estimates,
-                                               bool first_estimate_landmarks) {
-  return MarginalizeStateKeepingLandmarks(window, 0, first_estimates, first_estimate_landmarks);
+                                               bool first_estimate_landmarks,
+                                               bool transport_null_space) {
+  return MarginalizeStateKeepingLandmarks(window, 0, first_estimates, first_estimate_landmarks,
+                                          transport_null_space);
 }
 
 Marginalized MarginalizeStateKeepingLandmarks(Window* window, size_t index, bool first_estimates,
-                                              bool first_estimate_landmarks) {
+                                              bool first_estimate_landmarks,
+                                              bool transport_null_space) {
   Marginalized out;
   const auto& states = window->states();
   State& o = *states[index];
@@ -64,6 +142,12 @@ Marginalized MarginalizeStateKeepingLandmarks(Window* window, size_t index, bool
       saved.emplace_back(v.values, std::vector<double>(v.values, v.values + v.size));
       std::copy(prior->x0()[k].begin(), prior->x0()[k].end(), v.values);
     }
+  }
+  // The old prior with its null space carried to this point (only its landmarks moved).
+  std::unique_ptr<PriorFactor> transported;
+  if (transport_null_space && first_estimates && !first_estimate_landmarks && prior) {
+    transported = TransportedPrior(*window, *prior);
+    if (transported) factors.front().cost = transported.get();  // AppendPrior put it first
   }
   // Factors that cannot be evaluated there (a point behind a camera) are left out.
   std::vector<FactorRef> usable;

@@ -50,6 +50,24 @@
 /// so the pieces of H* no longer share one null space along those directions (second order in
 /// the landmark's move, as without FEJ).
 ///
+/// Transporting the prior's null space (transport_null_space, with first_estimate_landmarks
+/// false). Let N(x) be the tangent of the global motion (translation t, yaw a about gravity) at
+/// x, four columns (GaugeNullSpace): every factor is invariant under it, so its Jacobian at one
+/// point x annihilates N(x). The old prior p, r_p = r0_p + J_p (x [-] x0_p), is evaluated with
+/// its landmarks at their current values, so its variables are at x_lin != x0_p, and J_p
+/// annihilates (but for the start prior's own information along them) N(x0_p), not N(x_lin):
+/// the two differ in the landmark rows, as a landmark in the fixed-anchor parametrization
+/// moves with the global motion. The new pieces at x_lin annihilate N(x_lin); the sum of both
+/// annihilates neither, and the new prior gains information along the null space (measured:
+/// yaw NEES ~6 for one dimension on 80 s trials). Transported, p enters as
+///   J'_p = J_p + J_p (N(x0_p) - N(x_lin)) N(x_lin)^+,   r'_p = r_p(x_lin),   x0' = x_lin
+/// with N^+ = (N^T N)^-1 N^T, so J'_p N(x_lin) = J_p N(x0_p): along the null space at the new
+/// point p holds exactly what it held along it at its own point (the start prior's draw
+/// information, nothing more), and J'_p - J_p is of the order of the landmarks' move. The new
+/// prior then gains nothing along N(x_lin) (tested), while every landmark is still linearized
+/// at its current value. This plays the role that the observability constraint of OC-EKF plays
+/// for a filter; it is not exact for the nonlinear problem, whose p is only a linearization.
+///
 /// A non-keyframe (marginalize_non_keyframes; MarginalizeStateKeepingLandmarks with a state n
 /// that has a predecessor p and a successor m in the window). F_n is the prior p (whatever it
 /// reads: it passes through the Schur complement unchanged where it does not touch n), the IMU
@@ -64,6 +82,7 @@
 /// from then on (so m, too, is marginalized, not dropped, if it is no keyframe).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -83,13 +102,23 @@ struct Marginalized {
 /// `eliminated` to Window::RemoveOldest, then the prior to Window::SetPrior). A factor that
 /// cannot be evaluated at the linearization point is left out.
 Marginalized MarginalizeOldestKeepingLandmarks(Window* window, bool first_estimates,
-                                               bool first_estimate_landmarks = true);
+                                               bool first_estimate_landmarks = true,
+                                               bool transport_null_space = false);
 
 /// Marginalizes state `index` of `window` (file comment: the oldest for index 0, a non-keyframe
 /// for 0 < index < states - 1); the window is not changed (pass `eliminated` to
 /// Window::RemoveState, then the prior to Window::SetPrior). For index 0 the same as
 /// MarginalizeOldestKeepingLandmarks.
 Marginalized MarginalizeStateKeepingLandmarks(Window* window, size_t index, bool first_estimates,
-                                              bool first_estimate_landmarks = true);
+                                              bool first_estimate_landmarks = true,
+                                              bool transport_null_space = false);
+
+/// N(x) (file comment): the tangent of the global motion x -> (Rz(a) R, Rz(a) T + t, Rz(a) V,
+/// b_g, b_a; points X_s -> Rz(a) X_s + t) at the values x of `variables` (ambient vectors, in
+/// order), one row per tangent dimension and one column per generator (t_x, t_y, t_z, a), by
+/// central differences (error O(eps^2) ~ 1e-10 relative). A variable of size 3 must be a
+/// landmark of `window` (it is moved through its constant anchor pose).
+Eigen::MatrixXd GaugeNullSpace(const Window& window, const std::vector<factors::Variable>& variables,
+                               const std::vector<std::vector<double>>& x);
 
 }  // namespace viomc::estimators::swf

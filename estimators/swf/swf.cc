@@ -125,7 +125,8 @@ void Swf::Impl::AddImu(const core::ImuSample& s) { imu_.push_back(s); }
 void Swf::Impl::RemoveOldest() {
   if (options_.landmarks_in_prior) {
     Marginalized m = MarginalizeOldestKeepingLandmarks(
-        window_.get(), options_.first_estimate_jacobians, options_.first_estimate_landmarks);
+        window_.get(), options_.first_estimate_jacobians, options_.first_estimate_landmarks,
+        options_.transport_null_space);
     window_->RemoveOldest(&m.eliminated);
     window_->SetPrior(std::move(m.prior));
     return;
@@ -167,7 +168,8 @@ void Swf::Impl::MarginalizeNonKeyframes() {
     }
     Marginalized m =
         MarginalizeStateKeepingLandmarks(window_.get(), i, options_.first_estimate_jacobians,
-                                         options_.first_estimate_landmarks);
+                                         options_.first_estimate_landmarks,
+                                         options_.transport_null_space);
     window_->RemoveState(i, m.eliminated);
     window_->SetPrior(std::move(m.prior));
   }

@@ -40,6 +40,11 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
          &O::first_estimate_landmarks,
          {},
          "with first-estimate-jacobians: the landmarks too (false: the states only)"},
+        {"transport-null-space",
+         &O::transport_null_space,
+         {},
+         "with first-estimate-landmarks false: the old prior keeps its information along global "
+         "position and yaw when its landmarks move (false: it gains some)"},
         {"marginalize-non-keyframes",
          &O::marginalize_non_keyframes,
          {},
@@ -91,6 +96,15 @@ bool SwfOptions::IsValid(std::string* why) const {
   }
   if (marginalize_non_keyframes && !landmarks_in_prior) {
     if (why) *why = "marginalize-non-keyframes needs landmarks-in-prior true";
+    return false;
+  }
+  if (transport_null_space &&
+      !(landmarks_in_prior && first_estimate_jacobians && !first_estimate_landmarks)) {
+    if (why) {
+      *why =
+          "transport-null-space needs landmarks-in-prior true, first-estimate-jacobians true "
+          "and first-estimate-landmarks false";
+    }
     return false;
   }
   return CheckDepthRange(min_depth, max_depth, why);

@@ -46,6 +46,12 @@ struct SwfOptions {
   /// estimates too. false: only the states are; a landmark's new sightings enter the prior
   /// linearized at its current value (marginalization.h, "Landmarks at their current values").
   bool first_estimate_landmarks = true;
+  /// With first_estimate_landmarks false: before the old prior enters a marginalization at
+  /// its landmarks' current values, its Jacobian is moved so that it keeps along the null
+  /// space of global position and yaw at that point exactly the information it had along the
+  /// null space at its own point (marginalization.h, "Transporting the prior's null space"),
+  /// so the prior gains none along them. false: the old prior enters with its Jacobian as is.
+  bool transport_null_space = false;
   /// With landmarks_in_prior: a frame that does not become a keyframe is not dropped; after the
   /// next frame's solve its state is marginalized into the prior with its sightings and both
   /// its IMU factors (swf.h, "Non-keyframes"; marginalization.h). false: its sightings are

@@ -95,6 +95,7 @@ class Window {
   void Reset(const core::NavState& x0);
 
   ceres::Problem& problem() { return *problem_; }
+  const SensorModel& sensors() const { return sensors_; }
   const std::deque<std::unique_ptr<State>>& states() const { return states_; }
   const std::map<int64_t, std::unique_ptr<Landmark>>& landmarks() const { return landmarks_; }
   const std::map<int64_t, std::vector<PendingSighting>>& pending() const { return pending_; }

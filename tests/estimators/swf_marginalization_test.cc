@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <iterator>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "core/so3.h"
@@ -99,8 +100,10 @@ struct Scene {
   }
 
   /// Marginalizes the oldest state as the smoother does (Swf's RemoveOldest).
-  std::vector<int64_t> MarginalizeOldest(bool first_estimates) {
-    Marginalized m = MarginalizeOldestKeepingLandmarks(&window, first_estimates);
+  std::vector<int64_t> MarginalizeOldest(bool first_estimates, bool first_estimate_landmarks = true,
+                                         bool transport_null_space = false) {
+    Marginalized m = MarginalizeOldestKeepingLandmarks(
+        &window, first_estimates, first_estimate_landmarks, transport_null_space);
     EXPECT_NE(m.prior, nullptr);
     window.RemoveOldest(&m.eliminated);
     window.SetPrior(std::move(m.prior));
@@ -306,57 +309,9 @@ TEST(SwfMarginalization, LandmarksAtTheirCurrentValuesStatesAtTheirFirstEstimate
   }
 }
 
-/// The tangent of the global motion x -> (Rz(a) R, Rz(a) T + t, Rz(a) V, b_g, b_a; points
-/// X_s -> Rz(a) X_s + t) at the linearization point x0 of `prior`, one column per generator
-/// (t_x, t_y, t_z, a), by central differences (error O(eps^2) ~ 1e-10).
+/// N(x0) of `prior` (GaugeNullSpace) at its linearization point.
 Eigen::MatrixXd NullSpace(const PriorFactor& prior, const Scene& scene) {
-  const int dim = static_cast<int>(prior.J().cols());
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(dim, 4);
-  const double eps = 1e-5;
-  const core::Pose& g_bc = scene.sensors.g_bc;
-  for (int g = 0; g < 4; ++g) {
-    const auto motion = [&](double e) {
-      const core::Mat3 Rz = core::Exp(Vec3(0, 0, g == 3 ? e : 0.0));
-      Vec3 t = Vec3::Zero();
-      if (g < 3) t(g) = e;
-      return std::pair<core::Mat3, Vec3>(Rz, t);
-    };
-    int offset = 0;
-    for (size_t k = 0; k < prior.variables().size(); ++k) {
-      const Variable& v = prior.variables()[k];
-      const std::vector<double>& x0 = prior.x0()[k];
-      std::vector<std::vector<double>> moved(2, x0);
-      for (int side = 0; side < 2; ++side) {
-        const auto [Rz, t] = motion(side == 0 ? eps : -eps);
-        double* y = moved[side].data();
-        if (v.is_pose) {
-          const core::Pose p = factors::GetPose(x0.data());
-          factors::SetPose(Rz * p.R, Rz * p.T + t, y);
-        } else if (v.size == factors::kMotionSize) {
-          Eigen::Map<Vec3> V_out(y);
-          V_out = Rz * Eigen::Map<const Vec3>(x0.data());
-        } else {
-          const Landmark* l = scene.LandmarkAt(v.values);
-          EXPECT_NE(l, nullptr);
-          const core::Pose g_sa = factors::GetPose(l->anchor_pose) * g_bc;
-          const Vec3 X_s = InverseDepthToPoint(Eigen::Map<const Vec3>(x0.data()), g_sa);
-          Eigen::Map<Vec3> l_out(y);
-          l_out = PointToInverseDepth(g_sa.Inverse() * (Rz * X_s + t));
-        }
-      }
-      for (int side = 0; side < 2; ++side) {
-        Eigen::VectorXd dx(v.TangentSize());
-        if (v.is_pose) {
-          factors::PoseManifold().Minus(moved[side].data(), x0.data(), dx.data());
-        } else {
-          for (int i = 0; i < v.size; ++i) dx(i) = moved[side][i] - x0[i];
-        }
-        N.block(offset, g, v.TangentSize(), 1) += (side == 0 ? 0.5 : -0.5) / eps * dx;
-      }
-      offset += v.TangentSize();
-    }
-  }
-  return N;
+  return GaugeNullSpace(scene.window, prior.variables(), prior.x0());
 }
 
 /// The Jacobi scaling of the whole window's information (every factor, prior included, at the
@@ -402,6 +357,47 @@ double InformationAlong(const PriorFactor& prior, const Eigen::MatrixXd& N,
   return along.eigenvalues().maxCoeff() / all.eigenvalues().maxCoeff();
 }
 
+/// Moves every value of the window as a rough start's solve would: each pose by kMove x (1 cm,
+/// 10 mrad) in a pattern, each velocity's x by up to kMove cm/s, each landmark's alpha by up to
+/// kMove x 2e-3 and its inverse depth by kMove %.
+void MoveEveryValue(double kMove, Window* window) {
+  int k = 0;
+  for (const auto& s : window->states()) {
+    factors::PoseManifold().Plus(
+        std::vector<double>(s->pose, s->pose + 7).data(),
+        Eigen::Matrix<double, 6, 1>(kMove * 0.01 * std::sin(k + 1.0),
+                                    kMove * 0.01 * std::cos(k + 2.0),
+                                    kMove * 0.01 * std::sin(3.0 * k), kMove * 0.01 * std::cos(k),
+                                    kMove * 0.01, -kMove * 0.01)
+            .data(),
+        s->pose);
+    s->motion[0] += kMove * 0.01 * std::sin(2.0 * k);
+    ++k;
+  }
+  for (const auto& [track, l] : window->landmarks()) {
+    l->inverse_depth[0] += kMove * 2e-3 * std::sin(1.0 * track);
+    l->inverse_depth[2] *= 1.0 + kMove * 0.01;
+  }
+}
+
+/// The start prior's information H0 with nothing along the null space of state 0 (position
+/// and yaw): P H0 P with P the projector off N0, the generators at state 0.
+Eigen::Matrix<double, 15, 15> StartPriorWithoutGauge() {
+  Eigen::Matrix<double, 15, 15> H0 = DiagonalPrior();
+  Scene probe(H0);
+  const State& s0 = *probe.window.states().front();
+  Eigen::Matrix<double, 15, 4> N0 = Eigen::Matrix<double, 15, 4>::Zero();
+  const core::Pose g = factors::GetPose(s0.pose);
+  const Vec3 V = Eigen::Map<const Vec3>(s0.motion);
+  for (int k = 0; k < 3; ++k) N0(3 + k, k) = 1.0;
+  N0.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
+  N0.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
+  N0.block<3, 1>(6, 3) = Vec3::UnitZ().cross(V);
+  const Eigen::Matrix<double, 15, 15> P = Eigen::Matrix<double, 15, 15>::Identity() -
+                                          N0 * (N0.transpose() * N0).inverse() * N0.transpose();
+  return P * H0 * P;
+}
+
 TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAndYaw) {
   // The start prior has no information along global position and yaw (its information is
   // projected off the null space N0 of state 0). Every factor is invariant under a global
@@ -428,22 +424,7 @@ TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAnd
   // 8.3e-10 for moves 1, 3 and 10 times these): the test requires > 1e-10 (100 times the
   // bound, 8 times under the measured gain), so that it tells the two apart far above rounding.
   constexpr double kMove = 10.0;  // the move, in units of ~1 cm / 10 mrad / 1 % (the comment)
-  Eigen::Matrix<double, 15, 15> H0 = DiagonalPrior();
-  {
-    Scene probe(H0);
-    const State& s0 = *probe.window.states().front();
-    // N0: the generators at state 0 (tangent: rotation, position, velocity, biases).
-    Eigen::Matrix<double, 15, 4> N0 = Eigen::Matrix<double, 15, 4>::Zero();
-    const core::Pose g = factors::GetPose(s0.pose);
-    const Vec3 V = Eigen::Map<const Vec3>(s0.motion);
-    for (int k = 0; k < 3; ++k) N0(3 + k, k) = 1.0;
-    N0.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
-    N0.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
-    N0.block<3, 1>(6, 3) = Vec3::UnitZ().cross(V);
-    const Eigen::Matrix<double, 15, 15> P = Eigen::Matrix<double, 15, 15>::Identity() -
-                                            N0 * (N0.transpose() * N0).inverse() * N0.transpose();
-    H0 = P * H0 * P;
-  }
+  const Eigen::Matrix<double, 15, 15> H0 = StartPriorWithoutGauge();
   double first[2], gained[2];
   for (const bool fej : {true, false}) {
     Scene scene(H0);
@@ -452,23 +433,7 @@ TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAnd
     // One linearization point so far, either way.
     first[fej ? 0 : 1] =
         InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene), scaling);
-    int k = 0;
-    for (const auto& s : scene.window.states()) {
-      factors::PoseManifold().Plus(
-          std::vector<double>(s->pose, s->pose + 7).data(),
-          Eigen::Matrix<double, 6, 1>(kMove * 0.01 * std::sin(k + 1.0),
-                                      kMove * 0.01 * std::cos(k + 2.0),
-                                      kMove * 0.01 * std::sin(3.0 * k), kMove * 0.01 * std::cos(k),
-                                      kMove * 0.01, -kMove * 0.01)
-              .data(),
-          s->pose);
-      s->motion[0] += kMove * 0.01 * std::sin(2.0 * k);
-      ++k;
-    }
-    for (const auto& [track, l] : scene.window.landmarks()) {
-      l->inverse_depth[0] += kMove * 2e-3 * std::sin(1.0 * track);
-      l->inverse_depth[2] *= 1.0 + kMove * 0.01;
-    }
+    MoveEveryValue(kMove, &scene.window);
     scaling = WindowScaling(scene.window);
     scene.MarginalizeOldest(fej);
     gained[fej ? 0 : 1] =
@@ -478,6 +443,51 @@ TEST(SwfMarginalization, FirstEstimatesGiveThePriorNoInformationAlongPositionAnd
   EXPECT_LT(first[1], 1e-12) << "one linearization point, at the current values";
   EXPECT_LT(gained[0], 1e-12) << "with first estimates";
   EXPECT_GT(gained[1], 1e-10) << "at the moved values";
+}
+
+TEST(SwfMarginalization, TheTransportedPriorGainsNoInformationAlongPositionAndYaw) {
+  // First-estimate Jacobians for the states only (first_estimate_landmarks false): the second
+  // marginalization takes the landmarks at their moved values, where the first prior's
+  // Jacobian no longer annihilates the null space (marginalization.h, "Transporting the
+  // prior's null space"). Transported, the prior holds along N(x_lin) what it held along
+  // N(x0), rounding here (the previous test's 1e-12, same scene and scaling); as it is, it
+  // gains information of the order of the landmarks' move squared (measured below; required
+  // > 1e-10 as in the previous test).
+  constexpr double kMove = 10.0;
+  const Eigen::Matrix<double, 15, 15> H0 = StartPriorWithoutGauge();
+  double gained[2];
+  for (const bool transport : {true, false}) {
+    Scene scene(H0);
+    scene.MarginalizeOldest(true, false, transport);
+    MoveEveryValue(kMove, &scene.window);
+    const std::map<const double*, Eigen::VectorXd> scaling = WindowScaling(scene.window);
+    scene.MarginalizeOldest(true, false, transport);
+    gained[transport ? 0 : 1] =
+        InformationAlong(*scene.window.prior(), NullSpace(*scene.window.prior(), scene), scaling);
+  }
+  std::printf("information along the null space: transported %.3g, as it is %.3g\n", gained[0],
+              gained[1]);
+  EXPECT_LT(gained[0], 1e-12) << "transported";
+  EXPECT_GT(gained[1], 1e-10) << "as it is";
+}
+
+TEST(SwfMarginalization, TheGaugeNullSpaceAtAStateIsTheGenerators) {
+  // GaugeNullSpace by central differences against the closed form at one state (tangent:
+  // rotation R^T e_z a, position t + e_z x T a, velocity e_z x V a, biases 0), to the
+  // differences' O(eps^2) error.
+  Scene scene(DiagonalPrior());
+  State& s = *scene.window.states()[2];
+  const std::vector<Variable> v = {s.PoseVariable(), s.MotionVariable()};
+  const std::vector<std::vector<double>> x = {std::vector<double>(s.pose, s.pose + 7),
+                                              std::vector<double>(s.motion, s.motion + 9)};
+  const Eigen::MatrixXd N = GaugeNullSpace(scene.window, v, x);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(15, 4);
+  const core::Pose g = factors::GetPose(s.pose);
+  for (int k = 0; k < 3; ++k) expected(3 + k, k) = 1.0;
+  expected.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
+  expected.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
+  expected.block<3, 1>(6, 3) = Vec3::UnitZ().cross(Vec3(Eigen::Map<const Vec3>(s.motion)));
+  EXPECT_LT((N - expected).cwiseAbs().maxCoeff(), 1e-8) << N << "\n\n" << expected;
 }
 
 }  // namespace

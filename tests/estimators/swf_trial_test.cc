@@ -285,6 +285,17 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
               0u)
         << e.what();
   }
+  options = EstimatorOptions{};
+  options.swf.landmarks_in_prior = true;
+  options.swf.transport_null_space = true;  // needs the landmarks at their current values
+  try {
+    MakeEstimator("swf", SensorModel{}, options);
+    FAIL() << "transport-null-space with first-estimate landmarks accepted";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--swf.transport-null-space needs landmarks-in-prior", 0),
+              0u)
+        << e.what();
+  }
 }
 
 TEST(SwfCli, RunWritesTheEkfFilesAndTheSolverLog) {
