@@ -133,19 +133,24 @@ void BM_SwfDesign(benchmark::State& state, const estimators::swf::SwfOptions& sw
 }
 
 /// Landmarks in the prior (--swf.landmarks-in-prior true), optionally with every frame a keyframe,
-/// 3 deg of triangulation parallax and FEJ for the prior's states only.
-estimators::swf::SwfOptions Design(bool every_frame) {
+/// 3 deg of triangulation parallax and FEJ for the prior's states only, and optionally with the
+/// prior's null space carried to the landmarks' current values (--swf.transport-null-space).
+estimators::swf::SwfOptions Design(bool every_frame, bool transport = false) {
   estimators::swf::SwfOptions o;
   o.landmarks_in_prior = true;
   if (every_frame) {
     o.min_keyframe_parallax_px = 0.0;
     o.min_parallax_deg = 3.0;
     o.first_estimate_landmarks = false;
+    o.transport_null_space = transport;
   }
   return o;
 }
 BENCHMARK_CAPTURE(BM_SwfDesign, lip, Design(false))->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_SwfDesign, lip_kf0, Design(true))->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_SwfDesign, lip_kf0_transport, Design(true, true))
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 }  // namespace viomc
