@@ -1,11 +1,10 @@
 #include "estimators/swf/marginalization.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <unordered_map>
 #include <unordered_set>
 #include <utility>
-
-#include <Eigen/Dense>
-#include <unordered_map>
 
 #include "core/so3.h"
 #include "estimators/factors/normal_equations.h"

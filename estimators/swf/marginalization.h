@@ -118,7 +118,8 @@ Marginalized MarginalizeStateKeepingLandmarks(Window* window, size_t index, bool
 /// order), one row per tangent dimension and one column per generator (t_x, t_y, t_z, a), by
 /// central differences (error O(eps^2) ~ 1e-10 relative). A variable of size 3 must be a
 /// landmark of `window` (it is moved through its constant anchor pose).
-Eigen::MatrixXd GaugeNullSpace(const Window& window, const std::vector<factors::Variable>& variables,
+Eigen::MatrixXd GaugeNullSpace(const Window& window,
+                               const std::vector<factors::Variable>& variables,
                                const std::vector<std::vector<double>>& x);
 
 }  // namespace viomc::estimators::swf

@@ -166,10 +166,9 @@ void Swf::Impl::MarginalizeNonKeyframes() {
         }
       }
     }
-    Marginalized m =
-        MarginalizeStateKeepingLandmarks(window_.get(), i, options_.first_estimate_jacobians,
-                                         options_.first_estimate_landmarks,
-                                         options_.transport_null_space);
+    Marginalized m = MarginalizeStateKeepingLandmarks(
+        window_.get(), i, options_.first_estimate_jacobians, options_.first_estimate_landmarks,
+        options_.transport_null_space);
     window_->RemoveState(i, m.eliminated);
     window_->SetPrior(std::move(m.prior));
   }
