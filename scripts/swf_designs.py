@@ -36,10 +36,14 @@ def run(viomc, out, name, variant, trial):
                "--assumed-sigma-px", f"{sigma:g}", "--out", folder]
         if variant:
             cmd += ["--variant", f"{name}=swf:{variant}"]
-        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        _, status, usage = os.wait4(p.pid, 0)
-        err = p.stderr.read().decode().strip().splitlines()
+        # stderr to a file, not a pipe: nobody reads a pipe while wait4 waits, and a full one
+        # would block the run.
+        with open(folder + ".log", "w") as log:
+            p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=log)
+            _, status, usage = os.wait4(p.pid, 0)
         if status != 0:
+            with open(folder + ".log") as log:
+                err = log.read().strip().splitlines()
             sys.exit(f"{' '.join(cmd)}: exit {status >> 8}: {err[-1] if err else ''}")
         with open(cpu_file, "w") as f:
             f.write(f"{usage.ru_utime}\n")
