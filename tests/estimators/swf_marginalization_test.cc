@@ -382,17 +382,24 @@ void MoveEveryValue(double kMove, Window* window) {
 
 /// The start prior's information H0 with nothing along the null space of state 0 (position
 /// and yaw): P H0 P with P the projector off N0, the generators at state 0.
+/// The closed form of the null space at state s, columns (t_x, t_y, t_z, a), rows its tangent
+/// (rotation, position, velocity, biases): rotation R^T e_z a, position t + e_z x T a, velocity
+/// e_z x V a, biases 0.
+Eigen::Matrix<double, 15, 4> StateGenerators(const State& s) {
+  Eigen::Matrix<double, 15, 4> N = Eigen::Matrix<double, 15, 4>::Zero();
+  const core::Pose g = factors::GetPose(s.pose);
+  const Vec3 V = Eigen::Map<const Vec3>(s.motion);
+  for (int k = 0; k < 3; ++k) N(3 + k, k) = 1.0;
+  N.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
+  N.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
+  N.block<3, 1>(6, 3) = Vec3::UnitZ().cross(V);
+  return N;
+}
+
 Eigen::Matrix<double, 15, 15> StartPriorWithoutGauge() {
   Eigen::Matrix<double, 15, 15> H0 = DiagonalPrior();
   Scene probe(H0);
-  const State& s0 = *probe.window.states().front();
-  Eigen::Matrix<double, 15, 4> N0 = Eigen::Matrix<double, 15, 4>::Zero();
-  const core::Pose g = factors::GetPose(s0.pose);
-  const Vec3 V = Eigen::Map<const Vec3>(s0.motion);
-  for (int k = 0; k < 3; ++k) N0(3 + k, k) = 1.0;
-  N0.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
-  N0.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
-  N0.block<3, 1>(6, 3) = Vec3::UnitZ().cross(V);
+  const Eigen::Matrix<double, 15, 4> N0 = StateGenerators(*probe.window.states().front());
   const Eigen::Matrix<double, 15, 15> P = Eigen::Matrix<double, 15, 15>::Identity() -
                                           N0 * (N0.transpose() * N0).inverse() * N0.transpose();
   return P * H0 * P;
@@ -472,21 +479,15 @@ TEST(SwfMarginalization, TheTransportedPriorGainsNoInformationAlongPositionAndYa
 }
 
 TEST(SwfMarginalization, TheGaugeNullSpaceAtAStateIsTheGenerators) {
-  // GaugeNullSpace by central differences against the closed form at one state (tangent:
-  // rotation R^T e_z a, position t + e_z x T a, velocity e_z x V a, biases 0), to the
-  // differences' O(eps^2) error.
+  // GaugeNullSpace by central differences against the closed form at one state
+  // (StateGenerators), to the differences' O(eps^2) error.
   Scene scene(DiagonalPrior());
   State& s = *scene.window.states()[2];
   const std::vector<Variable> v = {s.PoseVariable(), s.MotionVariable()};
   const std::vector<std::vector<double>> x = {std::vector<double>(s.pose, s.pose + 7),
                                               std::vector<double>(s.motion, s.motion + 9)};
   const Eigen::MatrixXd N = GaugeNullSpace(scene.window, v, x);
-  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(15, 4);
-  const core::Pose g = factors::GetPose(s.pose);
-  for (int k = 0; k < 3; ++k) expected(3 + k, k) = 1.0;
-  expected.block<3, 1>(0, 3) = g.R.transpose() * Vec3::UnitZ();
-  expected.block<3, 1>(3, 3) = Vec3::UnitZ().cross(g.T);
-  expected.block<3, 1>(6, 3) = Vec3::UnitZ().cross(Vec3(Eigen::Map<const Vec3>(s.motion)));
+  const Eigen::MatrixXd expected = StateGenerators(s);
   EXPECT_LT((N - expected).cwiseAbs().maxCoeff(), 1e-8) << N << "\n\n" << expected;
 }
 
