@@ -388,7 +388,7 @@ int Swf::Impl::Solve() {
 void Swf::Impl::Gate() {
   std::vector<int64_t> remove;
   for (const auto& [track, l] : window_->landmarks()) {
-    bool ended = false;
+    bool rejected = false;
     for (size_t k = 0; k < l->sightings.size();) {
       bool ok = false;
       const double r2 = window_->SquaredResidual(l->sightings[k], &ok);
@@ -398,9 +398,13 @@ void Swf::Impl::Gate() {
       }
       window_->RemoveSighting(l.get(), k);
       ++stats_.gating_rejections;
-      ended = true;
+      rejected = true;
     }
-    if (ended) window_->EndTrack(track);
+    l->rejected_frames = rejected ? l->rejected_frames + 1 : 0;
+    if (rejected && options_.gate_frames_to_end_track > 0 &&
+        l->rejected_frames >= options_.gate_frames_to_end_track) {
+      window_->EndTrack(track);
+    }
     const double rho = l->inverse_depth[2];
     if ((l->sightings.size() < 2 || !(rho > 0.5 / options_.max_depth)) && !window_->InPrior(*l)) {
       remove.push_back(track);
@@ -575,6 +579,11 @@ EstimatorStats Swf::Stats() const { return impl_->stats_; }
 int Swf::WindowStates() const { return static_cast<int>(impl_->window_->states().size()); }
 
 int Swf::WindowLandmarks() const { return static_cast<int>(impl_->window_->landmarks().size()); }
+
+bool Swf::LandmarkTracked(int64_t track_id) const {
+  const Window& w = *impl_->window_;
+  return w.landmarks().count(track_id) && w.Tracked(track_id);
+}
 
 int Swf::SolveLastWindowAgain() {
   impl_->RestoreSolveStart();

@@ -27,8 +27,9 @@
 /// linear solver with landmarks eliminated first, an iteration limit, one thread) from the
 /// previous solution and the IMU-predicted newest state, on a problem kept between frames
 /// (blocks are added and removed, never rebuilt); then each pixel residual is tested against
-/// the chi-square(2) quantile of gate_probability, and a failing sighting is removed and its
-/// track ended; IMU intervals whose start bias moved far from the linearization bias are
+/// the chi-square(2) quantile of gate_probability, and a failing sighting is removed (its
+/// track ended once it failed in gate_frames_to_end_track consecutive frames, by default the
+/// first); IMU intervals whose start bias moved far from the linearization bias are
 /// re-integrated; and the covariance of the newest state is the inverse of the window's
 /// information matrix (the normal equations at the solution with every landmark eliminated)
 /// restricted to that state.
@@ -59,6 +60,7 @@
 /// dropped first. Its pending sightings (tracks not yet triangulated) leave with it.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "estimators/estimator.h"
@@ -82,6 +84,9 @@ class Swf final : public Estimator {
   int WindowStates() const;
   /// Landmarks in the window now.
   int WindowLandmarks() const;
+  /// True when the window has a landmark of this track and the track still gets sightings (the
+  /// gate has not ended it).
+  bool LandmarkTracked(int64_t track_id) const;
 
   /// Benchmark hook: solves the window of the last frame again, from the values that frame's
   /// solve started from, and returns the solver iterations. The frame's gate and

@@ -74,6 +74,13 @@ struct SwfOptions {
   double loss_scale = 2.0;        ///< where the loss bends, in units of assumed_sigma_px, (0, 1e6]
   double gate_probability = 0.997;  ///< chi-square (2 dof) probability of the post-solve test,
                                     ///< (0, 1]; 1 disables it
+  /// The gate ends a track (it gets no more sightings) once it has rejected a sighting of it in
+  /// this many consecutive frames, [0, 1000]; 0: never (a rejected sighting is only removed);
+  /// 1: at its first rejection. Under Gaussian pixel noise a test fails by chance with
+  /// probability 1 - gate_probability, and a landmark's sightings are tested again in every
+  /// frame, so a long track is often ended by one unlucky pixel; a track that switched to
+  /// another point (an attribution error) fails in every frame from the switch on.
+  int gate_frames_to_end_track = 1;
   // Marginalization and solver.
   bool marginalize = true;  ///< marginalize the oldest state into a linear prior; false drops it
   LinearSolver linear_solver = LinearSolver::kDenseSchur;  ///< sparse-schur needs SuiteSparse

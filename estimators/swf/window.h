@@ -68,6 +68,7 @@ struct Landmark {
   double* inverse_depth = nullptr;  ///< (alpha, beta, rho): its slot of Window's landmark values
   int slot = -1;
   std::vector<Sighting> sightings;
+  int rejected_frames = 0;  ///< consecutive frames in which the gate rejected a sighting of it
 
   factors::Variable Variable() const { return {inverse_depth, 3, false}; }
 };

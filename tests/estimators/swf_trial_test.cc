@@ -188,6 +188,91 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
               held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
 }
 
+/// Whether the track of a landmark is still followed after it was displaced by `offset_px` in
+/// `bad_frames` consecutive frames starting at frame `first` (2 s into the default world, 1 px
+/// noise): the frames are fed up to `first + bad_frames + 3`, and the track is the first of
+/// frame `first` that is a tracked landmark before it and is seen until then.
+struct DisplacedTrack {
+  bool tracked_after = false;
+  int64_t rejections = 0;
+};
+
+DisplacedTrack FeedDisplacedTrack(const SwfOptions& options, int bad_frames) {
+  const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
+  simulation::TrialData trial = simulation::MakeTrial(world, simulation::TrialOptions{}, {});
+  const size_t first = 50, last = first + bad_frames + 3;
+  const auto seen_until_last = [&](int64_t track) {
+    for (size_t k = first; k <= last; ++k) {
+      const auto& f = trial.frames[k].features;
+      if (std::none_of(f.begin(), f.end(), [&](const auto& o) { return o.track_id == track; })) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const auto make = [&] {
+    auto swf = std::make_unique<Swf>(
+        experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
+    swf->Initialize(simulation::GroundTruth(world, trial.imu)[0],
+                    experiments::RunOptions{}.Prior());
+    return swf;
+  };
+  // Which track: from a run on the clean frames up to frame first - 1.
+  int64_t track = -1;
+  {
+    auto swf = make();
+    size_t fed = 0;
+    testing::FeedTrialUntil(trial, trial.frames[first - 1].t_ns, swf.get(), [&] {
+      if (++fed != first) return;
+      for (const core::FeatureObservation& o : trial.frames[first].features) {
+        if (track < 0 && swf->LandmarkTracked(o.track_id) && seen_until_last(o.track_id)) {
+          track = o.track_id;
+        }
+      }
+    });
+  }
+  EXPECT_GE(track, 0) << "no landmark is seen from frame " << first << " to " << last;
+  for (int k = 0; k < bad_frames; ++k) {
+    for (core::FeatureObservation& o : trial.frames[first + k].features) {
+      if (o.track_id == track) o.uv.x() += 40.0;
+    }
+  }
+  DisplacedTrack out;
+  auto swf = make();
+  size_t fed = 0;
+  testing::FeedTrialUntil(trial, trial.frames[last].t_ns, swf.get(), [&] { ++fed; });
+  EXPECT_EQ(fed, last + 1);
+  out.tracked_after = swf->LandmarkTracked(track);
+  out.rejections = swf->Stats().gating_rejections;
+  return out;
+}
+
+TEST(SwfWindow, TheGateEndsATrackAfterItsFramesToEndInARow) {
+  // A sighting 40 px off (40 sigma: far past the 2-dof 0.997 quantile, 3.4 sigma, whatever the
+  // Huber loss leaves of the solve's pull) fails the post-solve gate. With
+  // gate_frames_to_end_track 1 (today) one such frame ends the track; with 2 one frame does not
+  // (the clean frames after it reset the count), two in a row do; with 0 nothing ends it.
+  // Landmarks in the prior, so that no landmark leaves with its anchor meanwhile (30
+  // landmarks: the prior's dense landmark block is slow).
+  SwfOptions options;
+  options.landmarks_in_prior = true;
+  options.max_landmarks = 30;
+  const DisplacedTrack clean = FeedDisplacedTrack(options, 0);
+  EXPECT_TRUE(clean.tracked_after);
+  const DisplacedTrack ended = FeedDisplacedTrack(options, 1);
+  EXPECT_FALSE(ended.tracked_after);
+  EXPECT_GT(ended.rejections, clean.rejections);
+  options.gate_frames_to_end_track = 2;
+  const DisplacedTrack once = FeedDisplacedTrack(options, 1);
+  EXPECT_TRUE(once.tracked_after);
+  EXPECT_GT(once.rejections, clean.rejections);
+  EXPECT_FALSE(FeedDisplacedTrack(options, 2).tracked_after);
+  options.gate_frames_to_end_track = 0;
+  const DisplacedTrack never = FeedDisplacedTrack(options, 3);
+  EXPECT_TRUE(never.tracked_after);
+  EXPECT_GT(never.rejections, clean.rejections);
+}
+
 /// A smoother whose landmarks outlive their anchor (`kept`) against one whose landmarks leave
 /// with it (`base`), over the same frames: fewer tracks have to be triangulated again, and the
 /// window is never short of landmarks because of it.
