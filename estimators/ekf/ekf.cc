@@ -101,7 +101,7 @@ void Ekf::AddFrame(const core::FeatureFrame& f) {
 
 void Ekf::Update(const core::FeatureFrame& f) {
   const UpdateOutcome outcome = UpdateWithFrame(f, sensors_, options_, &state_);
-  stats_.gating_rejections += static_cast<int64_t>(outcome.rejected_tracks.size());
+  stats_.gating_rejections += outcome.rejected;
   rejected_tracks_.insert(rejected_tracks_.end(), outcome.rejected_tracks.begin(),
                           outcome.rejected_tracks.end());
   std::sort(rejected_tracks_.begin(), rejected_tracks_.end());

@@ -34,6 +34,11 @@ struct EkfOptions {
                                        ///< (or the state holds none), [1, max_features]
   double gate_probability = 0.997;     ///< chi-square (2 dof) probability of the per-feature gate,
                                        ///< (0, 1); 1 disables gating
+  /// The gate ends a feature's track (the feature leaves the state and the track is never
+  /// inserted again) once it has rejected its measurement in this many consecutive frames,
+  /// [0, 1000]; 0: never (a rejected measurement is only left out of that frame's update).
+  /// 1: at its first rejection, as XIVO does (the paper: misattributions "cut track lifetime").
+  int gate_frames_to_end_track = 1;
   double extrinsics_prior_std = 1e-5;  ///< std of g_bc in the state, rad and m, (0, 1]
   // Feature initialization outside the state (triangulation + per-feature subfilter).
   double min_parallax_deg = 1.0;    ///< two-view triangulation needs this parallax, deg, (0, 90)

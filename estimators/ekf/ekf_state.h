@@ -46,6 +46,7 @@ struct Feature {
   int64_t group_id = 0;
   Vec3 p = Vec3::Zero();
   int index = 0;  ///< first column in P
+  int rejected_frames = 0;  ///< consecutive frames in which the gate rejected its measurement
 };
 
 /// Nominal state, reference groups, features, and the joint error covariance.

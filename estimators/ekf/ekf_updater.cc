@@ -70,11 +70,18 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
     }
     const Eigen::Matrix2d S =
         row.H * P_local * row.H.transpose() + Eigen::Matrix2d::Identity() * sigma2;
+    int& rejected_frames = state_.features[j].rejected_frames;
     if (row.r.dot(S.ldlt().solve(row.r)) > gate) {
-      remove[j] = 1;
-      outcome.rejected_tracks.push_back(feature.track_id);
+      ++outcome.rejected;
+      ++rejected_frames;
+      if (options_.gate_frames_to_end_track > 0 &&
+          rejected_frames >= options_.gate_frames_to_end_track) {
+        remove[j] = 1;
+        outcome.rejected_tracks.push_back(feature.track_id);
+      }
       continue;
     }
+    rejected_frames = 0;
     rows.push_back(row);
   }
 

@@ -9,7 +9,9 @@
 /// P H^T and S are formed from H's blocks (shared pose/extrinsics columns, then each feature's
 /// group and own columns), never from a dense H: O(n m) for them, O(n^2 m / 2) for the downdate.
 /// Features whose tracks are missing from the frame, or whose point is behind the camera, leave
-/// the state (marginalized), and groups left empty with them.
+/// the state (marginalized), and groups left empty with them; so does a feature whose
+/// measurement the gate rejected in gate_frames_to_end_track consecutive frames (by default at
+/// once), while one rejected fewer times stays and is only left out of this update.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +28,9 @@ namespace viomc::estimators::ekf {
 struct UpdateOutcome {
   int updated = 0;                       ///< features whose measurement entered the update
   int ended = 0;                         ///< features removed because their track ended
-  std::vector<int64_t> rejected_tracks;  ///< features gated out (their tracks end)
+  int rejected = 0;                      ///< measurements gated out
+  std::vector<int64_t> rejected_tracks;  ///< of these, the features whose tracks the gate ended
+                                         ///< (EkfOptions::gate_frames_to_end_track)
 };
 
 /// Updates `state` with frame `f` (the state must be at f's time with P_IX up to date).

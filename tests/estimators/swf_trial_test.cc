@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "experiments/trial_runner.h"
 #include "simulation/scenario.h"
 #include "tests/experiments/run_viomc.h"
+#include "tests/testing/displaced_track.h"
 #include "tests/testing/feed_trial.h"
 #include "tests/testing/reference_run.h"
 
@@ -188,63 +190,18 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
               held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
 }
 
-/// Whether the track of a landmark is still followed after it was displaced by `offset_px` in
-/// `bad_frames` consecutive frames starting at frame `first` (2 s into the default world, 1 px
-/// noise): the frames are fed up to `first + bad_frames + 3`, and the track is the first of
-/// frame `first` that is a tracked landmark before it and is seen until then.
-struct DisplacedTrack {
-  bool tracked_after = false;
-  int64_t rejections = 0;
-};
-
-DisplacedTrack FeedDisplacedTrack(const SwfOptions& options, int bad_frames) {
-  const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
-  simulation::TrialData trial = simulation::MakeTrial(world, simulation::TrialOptions{}, {});
-  const size_t first = 50, last = first + bad_frames + 3;
-  const auto seen_until_last = [&](int64_t track) {
-    for (size_t k = first; k <= last; ++k) {
-      const auto& f = trial.frames[k].features;
-      if (std::none_of(f.begin(), f.end(), [&](const auto& o) { return o.track_id == track; })) {
-        return false;
-      }
-    }
-    return true;
-  };
-  const auto make = [&] {
-    auto swf = std::make_unique<Swf>(
-        experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
-    swf->Initialize(simulation::GroundTruth(world, trial.imu)[0],
-                    experiments::RunOptions{}.Prior());
-    return swf;
-  };
-  // Which track: from a run on the clean frames up to frame first - 1.
-  int64_t track = -1;
-  {
-    auto swf = make();
-    size_t fed = 0;
-    testing::FeedTrialUntil(trial, trial.frames[first - 1].t_ns, swf.get(), [&] {
-      if (++fed != first) return;
-      for (const core::FeatureObservation& o : trial.frames[first].features) {
-        if (track < 0 && swf->LandmarkTracked(o.track_id) && seen_until_last(o.track_id)) {
-          track = o.track_id;
-        }
-      }
-    });
-  }
-  EXPECT_GE(track, 0) << "no landmark is seen from frame " << first << " to " << last;
-  for (int k = 0; k < bad_frames; ++k) {
-    for (core::FeatureObservation& o : trial.frames[first + k].features) {
-      if (o.track_id == track) o.uv.x() += 40.0;
-    }
-  }
-  DisplacedTrack out;
-  auto swf = make();
-  size_t fed = 0;
-  testing::FeedTrialUntil(trial, trial.frames[last].t_ns, swf.get(), [&] { ++fed; });
-  EXPECT_EQ(fed, last + 1);
-  out.tracked_after = swf->LandmarkTracked(track);
-  out.rejections = swf->Stats().gating_rejections;
-  return out;
+/// The smoother with `options` on testing::FeedDisplacedTrack's trial.
+testing::DisplacedTrack FeedDisplacedTrack(const SwfOptions& options, int bad_frames) {
+  return testing::FeedDisplacedTrack(
+      bad_frames,
+      [&](const simulation::World& world, const simulation::TrialData& trial) {
+        auto swf = std::make_unique<Swf>(
+            experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
+        swf->Initialize(simulation::GroundTruth(world, trial.imu)[0],
+                        experiments::RunOptions{}.Prior());
+        return swf;
+      },
+      [](const Swf& swf, int64_t track) { return swf.LandmarkTracked(track); });
 }
 
 TEST(SwfWindow, TheGateEndsATrackAfterItsFramesToEndInARow) {
@@ -257,6 +214,7 @@ TEST(SwfWindow, TheGateEndsATrackAfterItsFramesToEndInARow) {
   SwfOptions options;
   options.landmarks_in_prior = true;
   options.max_landmarks = 30;
+  using testing::DisplacedTrack;
   const DisplacedTrack clean = FeedDisplacedTrack(options, 0);
   EXPECT_TRUE(clean.tracked_after);
   const DisplacedTrack ended = FeedDisplacedTrack(options, 1);
