@@ -130,46 +130,17 @@ TEST_P(UpdateVsTextbook, SameCovarianceAndCorrection) {
 
 INSTANTIATE_TEST_SUITE_P(Features, UpdateVsTextbook, ::testing::Values(30, 60, 120));
 
-/// The EKF with `options` on testing::FeedDisplacedTrack's trial.
-testing::DisplacedTrack FeedDisplacedTrack(const EkfOptions& options, int bad_frames) {
-  return testing::FeedDisplacedTrack(
-      bad_frames,
-      [&](const simulation::World& world, const simulation::TrialData& trial) {
-        auto ekf = std::make_unique<Ekf>(
-            experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
-        ekf->Initialize(simulation::GroundTruth(world, trial.imu)[0],
-                        experiments::RunOptions{}.Prior());
-        return ekf;
-      },
-      [](const Ekf& ekf, int64_t track) {
-        const auto& f = ekf.state().features;
-        return std::any_of(f.begin(), f.end(),
-                           [&](const Feature& x) { return x.track_id == track; });
-      });
-}
-
 TEST(EkfUpdater, TheGateEndsATrackAfterItsFramesToEndInARow) {
   // A measurement 40 px off (40 sigma; the 2-dof 0.997 gate is at 3.4 sigma of the innovation,
   // whose std is about the pixel's once the feature is converged) is rejected. With
   // gate_frames_to_end_track 1 (today) one such frame removes the feature and ends its track;
   // with 2 one frame does not (the clean frames after it reset the count), two in a row do; with
   // 0 nothing ends it.
-  using testing::DisplacedTrack;
-  EkfOptions options;
-  const DisplacedTrack clean = FeedDisplacedTrack(options, 0);
-  EXPECT_TRUE(clean.tracked_after);
-  const DisplacedTrack ended = FeedDisplacedTrack(options, 1);
-  EXPECT_FALSE(ended.tracked_after);
-  EXPECT_GT(ended.rejections, clean.rejections);
-  options.gate_frames_to_end_track = 2;
-  const DisplacedTrack once = FeedDisplacedTrack(options, 1);
-  EXPECT_TRUE(once.tracked_after);
-  EXPECT_GT(once.rejections, clean.rejections);
-  EXPECT_FALSE(FeedDisplacedTrack(options, 2).tracked_after);
-  options.gate_frames_to_end_track = 0;
-  const DisplacedTrack never = FeedDisplacedTrack(options, 3);
-  EXPECT_TRUE(never.tracked_after);
-  EXPECT_GE(never.rejections, clean.rejections + 3);
+  const auto in_state = [](const Ekf& ekf, int64_t track) {
+    const auto& f = ekf.state().features;
+    return std::any_of(f.begin(), f.end(), [&](const Feature& x) { return x.track_id == track; });
+  };
+  testing::ExpectTheGateEndsATrackAfterItsFramesToEndInARow<Ekf>(EkfOptions{}, in_state);
 }
 
 }  // namespace

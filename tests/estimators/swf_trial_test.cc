@@ -190,20 +190,6 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
               held.most_in_window, held.initialized, freed.most_in_window, freed.initialized);
 }
 
-/// The smoother with `options` on testing::FeedDisplacedTrack's trial.
-testing::DisplacedTrack FeedDisplacedTrack(const SwfOptions& options, int bad_frames) {
-  return testing::FeedDisplacedTrack(
-      bad_frames,
-      [&](const simulation::World& world, const simulation::TrialData& trial) {
-        auto swf = std::make_unique<Swf>(
-            experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
-        swf->Initialize(simulation::GroundTruth(world, trial.imu)[0],
-                        experiments::RunOptions{}.Prior());
-        return swf;
-      },
-      [](const Swf& swf, int64_t track) { return swf.LandmarkTracked(track); });
-}
-
 TEST(SwfWindow, TheGateEndsATrackAfterItsFramesToEndInARow) {
   // A sighting 40 px off (40 sigma: far past the 2-dof 0.997 quantile, 3.4 sigma, whatever the
   // Huber loss leaves of the solve's pull) fails the post-solve gate. With
@@ -214,21 +200,8 @@ TEST(SwfWindow, TheGateEndsATrackAfterItsFramesToEndInARow) {
   SwfOptions options;
   options.landmarks_in_prior = true;
   options.max_landmarks = 30;
-  using testing::DisplacedTrack;
-  const DisplacedTrack clean = FeedDisplacedTrack(options, 0);
-  EXPECT_TRUE(clean.tracked_after);
-  const DisplacedTrack ended = FeedDisplacedTrack(options, 1);
-  EXPECT_FALSE(ended.tracked_after);
-  EXPECT_GT(ended.rejections, clean.rejections);
-  options.gate_frames_to_end_track = 2;
-  const DisplacedTrack once = FeedDisplacedTrack(options, 1);
-  EXPECT_TRUE(once.tracked_after);
-  EXPECT_GT(once.rejections, clean.rejections);
-  EXPECT_FALSE(FeedDisplacedTrack(options, 2).tracked_after);
-  options.gate_frames_to_end_track = 0;
-  const DisplacedTrack never = FeedDisplacedTrack(options, 3);
-  EXPECT_TRUE(never.tracked_after);
-  EXPECT_GT(never.rejections, clean.rejections);
+  testing::ExpectTheGateEndsATrackAfterItsFramesToEndInARow<Swf>(
+      options, [](const Swf& swf, int64_t track) { return swf.LandmarkTracked(track); });
 }
 
 /// A smoother whose landmarks outlive their anchor (`kept`) against one whose landmarks leave
