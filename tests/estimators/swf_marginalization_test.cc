@@ -380,8 +380,6 @@ void MoveEveryValue(double kMove, Window* window) {
   }
 }
 
-/// The start prior's information H0 with nothing along the null space of state 0 (position
-/// and yaw): P H0 P with P the projector off N0, the generators at state 0.
 /// The closed form of the null space at state s, columns (t_x, t_y, t_z, a), rows its tangent
 /// (rotation, position, velocity, biases): rotation R^T e_z a, position t + e_z x T a, velocity
 /// e_z x V a, biases 0.
@@ -396,6 +394,8 @@ Eigen::Matrix<double, 15, 4> StateGenerators(const State& s) {
   return N;
 }
 
+/// The start prior's information H0 with nothing along the null space of state 0 (position
+/// and yaw): P H0 P with P the projector off N0, the generators at state 0.
 Eigen::Matrix<double, 15, 15> StartPriorWithoutGauge() {
   Eigen::Matrix<double, 15, 15> H0 = DiagonalPrior();
   Scene probe(H0);
