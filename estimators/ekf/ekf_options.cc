@@ -2,6 +2,7 @@
 
 #include "core/validation.h"
 #include "estimators/landmark_options.h"
+#include "estimators/track_gate.h"
 
 namespace viomc::estimators::ekf {
 
@@ -15,8 +16,7 @@ const core::OptionTable<EkfOptions>& EkfOptions::Table() {
        "insert features only when this many slots are free"},
       {"gate-probability", &O::gate_probability, InRange(1e-9, 1.0),
        "chi-square probability of the per-feature gate (1 disables it)"},
-      {"gate-frames-to-end-track", &O::gate_frames_to_end_track, InRange(0, 1000),
-       "the gate ends a track after rejecting it in this many consecutive frames (0: never)"},
+      GateFramesToEndTrackOption<O>(),
       {"extrinsics-prior-std", &O::extrinsics_prior_std, InRange(1e-12, 1.0),
        "std of the extrinsics in the state, rad and m"},
       {"min-parallax-deg", &O::min_parallax_deg, InRange(1e-6, 89.9),

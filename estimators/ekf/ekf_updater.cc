@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "estimators/ekf/ekf_measurement.h"
+#include "estimators/track_gate.h"
 
 namespace viomc::estimators::ekf {
 
@@ -70,18 +71,16 @@ UpdateOutcome UpdateWithFrame(const core::FeatureFrame& f, const SensorModel& se
     }
     const Eigen::Matrix2d S =
         row.H * P_local * row.H.transpose() + Eigen::Matrix2d::Identity() * sigma2;
-    int& rejected_frames = state_.features[j].rejected_frames;
-    if (row.r.dot(S.ldlt().solve(row.r)) > gate) {
+    const bool rejected = row.r.dot(S.ldlt().solve(row.r)) > gate;
+    if (GateEndsTrack(rejected, options_.gate_frames_to_end_track,
+                      &state_.features[j].rejected_frames)) {
+      remove[j] = 1;
+      outcome.rejected_tracks.push_back(feature.track_id);
+    }
+    if (rejected) {
       ++outcome.rejected;
-      ++rejected_frames;
-      if (options_.gate_frames_to_end_track > 0 &&
-          rejected_frames >= options_.gate_frames_to_end_track) {
-        remove[j] = 1;
-        outcome.rejected_tracks.push_back(feature.track_id);
-      }
       continue;
     }
-    rejected_frames = 0;
     rows.push_back(row);
   }
 

@@ -20,6 +20,7 @@
 #include "estimators/swf/frame_rules.h"
 #include "estimators/swf/marginalization.h"
 #include "estimators/swf/window.h"
+#include "estimators/track_gate.h"
 #include "estimators/triangulation.h"
 
 namespace viomc::estimators::swf {
@@ -400,9 +401,7 @@ void Swf::Impl::Gate() {
       ++stats_.gating_rejections;
       rejected = true;
     }
-    l->rejected_frames = rejected ? l->rejected_frames + 1 : 0;
-    if (rejected && options_.gate_frames_to_end_track > 0 &&
-        l->rejected_frames >= options_.gate_frames_to_end_track) {
+    if (GateEndsTrack(rejected, options_.gate_frames_to_end_track, &l->rejected_frames)) {
       window_->EndTrack(track);
     }
     const double rho = l->inverse_depth[2];

@@ -1,6 +1,7 @@
 #include "estimators/swf/swf_options.h"
 
 #include "estimators/landmark_options.h"
+#include "estimators/track_gate.h"
 
 namespace viomc::estimators::swf {
 
@@ -65,8 +66,7 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
     const core::OptionTable<SwfOptions> rest = {
         {"gate-probability", &O::gate_probability, InRange(1e-9, 1.0),
          "chi-square probability of the post-solve test (1 disables it)"},
-        {"gate-frames-to-end-track", &O::gate_frames_to_end_track, InRange(0, 1000),
-         "the gate ends a track after rejecting it in this many consecutive frames (0: never)"},
+        GateFramesToEndTrackOption<O>(),
         {"marginalize",
          &O::marginalize,
          {},
