@@ -7,10 +7,11 @@
 ///                           40 s with the most residual blocks, solved again from the values
 ///                           its frame's solve started from
 ///   BM_SwfTrial/K           a whole 80 s trial of the default world at sigma_px = 1, window K
-///   BM_SwfDesign/NAME       the same trial (window 10) for the designs of issue 16 measured in
-///                           docs/swf.md: landmarks in the prior (lip), and lip with every frame
-///                           a keyframe, 3 deg triangulation parallax and FEJ for the prior's
-///                           states only (lip_kf0), so that each design's CPU sits next to its ATE
+///                           (the default smoother: docs/swf.md, "Session 12")
+///   BM_SwfDesign/NAME       the same trial (window 10) for the fixed-lag smoother before it
+///                           (odometry: SwfOptions::FixedLagOdometry) and that with landmarks
+///                           in the prior alone (lip), so that each design's CPU sits next to its
+///                           ATE in docs/swf.md
 ///
 /// Counters: solver_iterations (solver iterations per solve, or per frame for a trial), states,
 /// landmarks and residual_blocks of the window (after the frame).
@@ -132,25 +133,17 @@ void BM_SwfDesign(benchmark::State& state, const estimators::swf::SwfOptions& sw
   RunSwfTrials(state, options);
 }
 
-/// Landmarks in the prior (--swf.landmarks-in-prior true), optionally with every frame a keyframe,
-/// 3 deg of triangulation parallax and FEJ for the prior's states only, and optionally with the
-/// prior's null space carried to the landmarks' current values (--swf.transport-null-space).
-estimators::swf::SwfOptions Design(bool every_frame, bool transport = false) {
-  estimators::swf::SwfOptions o;
-  o.landmarks_in_prior = true;
-  if (every_frame) {
-    o.min_keyframe_parallax_px = 0.0;
-    o.min_parallax_deg = 3.0;
-    o.first_estimate_landmarks = false;
-    o.transport_null_space = transport;
-  }
+/// The fixed-lag smoother before issue 16's design became the default
+/// (SwfOptions::FixedLagOdometry), and it with landmarks in the prior alone.
+estimators::swf::SwfOptions Design(bool landmarks_in_prior) {
+  estimators::swf::SwfOptions o = estimators::swf::SwfOptions::FixedLagOdometry();
+  o.landmarks_in_prior = landmarks_in_prior;
   return o;
 }
-BENCHMARK_CAPTURE(BM_SwfDesign, lip, Design(false))->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK_CAPTURE(BM_SwfDesign, lip_kf0, Design(true))->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK_CAPTURE(BM_SwfDesign, lip_kf0_transport, Design(true, true))
+BENCHMARK_CAPTURE(BM_SwfDesign, odometry, Design(false))
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(2);
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_SwfDesign, lip, Design(true))->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace viomc

@@ -4,6 +4,11 @@
 /// pose_manifold.h and the factors' headers named below are in estimators/factors/; window.h keeps
 /// the window's states, landmarks, sightings and pending tracks.
 ///
+/// The default options (swf_options.h) make every frame a keyframe and keep the landmarks in the
+/// prior ("Landmarks in the prior" below) with the prior's null space carried; the fixed-lag
+/// smoother described first (landmarks anchored in window states) is
+/// SwfOptions::FixedLagOdometry().
+///
 /// Window: up to K = window_size states, each a pose (q_sb, T_sb; pose_manifold.h) and a motion
 /// block (V_sb, b_g, b_a). Every state except the newest is a keyframe. A new frame first
 /// replaces the newest state if that one is not a keyframe (its IMU interval is merged into the
@@ -28,8 +33,8 @@
 /// previous solution and the IMU-predicted newest state, on a problem kept between frames
 /// (blocks are added and removed, never rebuilt); then each pixel residual is tested against
 /// the chi-square(2) quantile of gate_probability, and a failing sighting is removed (its
-/// track ended once it failed in gate_frames_to_end_track consecutive frames, by default the
-/// first); IMU intervals whose start bias moved far from the linearization bias are
+/// track ended once it failed in gate_frames_to_end_track consecutive frames, by default two;
+/// 1 is the first); IMU intervals whose start bias moved far from the linearization bias are
 /// re-integrated; and the covariance of the newest state is the inverse of the window's
 /// information matrix (the normal equations at the solution with every landmark eliminated)
 /// restricted to that state.

@@ -90,6 +90,18 @@ const core::OptionTable<SwfOptions>& SwfOptions::Table() {
   return table;
 }
 
+SwfOptions SwfOptions::FixedLagOdometry() {
+  SwfOptions o;
+  o.min_keyframe_parallax_px = 10.0;
+  o.landmarks_in_prior = false;
+  o.first_estimate_landmarks = true;
+  o.transport_null_space = false;
+  o.min_parallax_deg = 1.0;
+  o.loss_scale = 2.0;
+  o.gate_frames_to_end_track = 1;
+  return o;
+}
+
 bool SwfOptions::IsValid(std::string* why) const {
   if (!core::CheckOptions(Table(), *this, why)) return false;
   if (landmarks_in_prior && !marginalize) {

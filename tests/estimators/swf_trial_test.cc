@@ -77,7 +77,7 @@ double Std(const std::vector<double>& v) {
 /// ATE (se3, m) of the reference run: `viomc run --estimator swf --sigma-px 1
 /// --assumed-sigma-px 1 --seed S` for S = 1000-1019 (keys (S, 0, 0), disjoint from the test's
 /// seeds 0-9), mean and sample std of metrics.json's ate_se3_rmse (docs/testing.md).
-constexpr testing::ReferenceRun kSwfReference{0.015134, 0.003487, 20};
+constexpr testing::ReferenceRun kSwfReference{0.002332, 0.000315, 20};
 
 /// Mean over trials of the per-trial mean pose NEES, and the band it must lie in: with equal
 /// frame counts it is the mean over time of the average over trials, whose value at a frame is
@@ -95,9 +95,9 @@ void ExpectPoseNeesInBand(const std::vector<TrialResult>& results) {
 
 TEST(SwfTrials, TenTrialsOfTheDefaultWorldAreAccurate) {
   // Seeds 0-9 at sigma_px = assumed = 1. ATE: the mean must stay under MeanBound(kSwfReference,
-  // 10) = 15.13 + 3 * 3.49 * sqrt(1/10 + 1/20) = 19.19 mm (measured 14.66 mm; the old bound was
-  // 0.2 m). NEES: the mean pose NEES must lie in AverageNeesBand(6, 10) = [4.05, 8.33] (measured
-  // 6.92).
+  // 10) = 2.332 + 3 * 0.315 * sqrt(1/10 + 1/20) = 2.698 mm (measured 2.37 mm; the fixed-lag
+  // smoother, the default before session 12, had 14.66 mm against 19.19). NEES: the mean pose
+  // NEES must lie in AverageNeesBand(6, 10) = [4.05, 8.33] (measured 7.32; 6.92 before).
   const simulation::World world = simulation::MakeWorld(simulation::WorldOptions{});
   simulation::TrialOptions options;
   options.corruption.sigma_px = 1.0;
@@ -132,10 +132,11 @@ TEST(SwfTrials, ConsistentAtTwoPixels) {
   // setting of its own). Every other smoother trial runs at 1 px, where a pixel residual left
   // unweighted equals the right (pi(h) - uv) / sigma; at 2 px that makes the smoother 4x
   // overconfident in its pixels and the mean pose NEES leaves the 6-trial band
-  // AverageNeesBand(6, 6) = [3.56, 9.07] (95 %): measured 7.20, unweighted 16.9. (Weighting by
-  // 1 / sigma^2, 4x underconfident, gives 5.59: the smoother's pose NEES is not that sensitive
-  // to it, ReprojectionFactor.ResidualIsThePixelErrorOverSigma rules it out.)
-  // Excluded from the sanitizer run (14 s of CPU in Release).
+  // AverageNeesBand(6, 6) = [3.56, 9.07] (95 %): measured 8.64 (the fixed-lag smoother, the
+  // default before session 12: 7.20, unweighted 16.9). (Weighting by 1 / sigma^2, 4x
+  // underconfident, gave 5.59: the smoother's pose NEES is not that sensitive to it,
+  // ReprojectionFactor.ResidualIsThePixelErrorOverSigma rules it out.)
+  // Excluded from the sanitizer run (~70 s of CPU in Release).
   simulation::WorldOptions world_options;
   world_options.trajectory.duration_s = 20.0;
   const simulation::World world = simulation::MakeWorld(world_options);
@@ -173,11 +174,11 @@ LandmarkCounts FeedShortTrial(const SwfOptions& options) {
 }
 
 TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
-  // With 10 landmarks allowed, today's window never holds more than 10; with
-  // free_ended_landmarks the landmarks of ended tracks (still in the window with their sightings)
-  // stop counting, so the window holds more than 10 (at most 20, its room) and more tracks
-  // become landmarks over the same frames.
-  SwfOptions options;
+  // With 10 landmarks allowed, the fixed-lag window (landmarks leave with their anchor) never
+  // holds more than 10; with free_ended_landmarks the landmarks of ended tracks (still in the
+  // window with their sightings) stop counting, so the window holds more than 10 (at most 20,
+  // its room) and more tracks become landmarks over the same frames.
+  SwfOptions options = SwfOptions::FixedLagOdometry();
   options.max_landmarks = 10;
   const LandmarkCounts held = FeedShortTrial(options);
   options.free_ended_landmarks = true;
@@ -193,12 +194,11 @@ TEST(SwfWindow, EndedTracksFreeTheirLandmarkSlotsAtOnce) {
 TEST(SwfWindow, TheGateEndsATrackAfterItsFramesToEndInARow) {
   // A sighting 40 px off (40 sigma: far past the 2-dof 0.997 quantile, 3.4 sigma, whatever the
   // Huber loss leaves of the solve's pull) fails the post-solve gate. With
-  // gate_frames_to_end_track 1 (today) one such frame ends the track; with 2 one frame does not
-  // (the clean frames after it reset the count), two in a row do; with 0 nothing ends it.
-  // Landmarks in the prior, so that no landmark leaves with its anchor meanwhile (30
-  // landmarks: the prior's dense landmark block is slow).
+  // gate_frames_to_end_track 1 (XIVO's rule) one such frame ends the track; with 2 (the
+  // default) one frame does not (the clean frames after it reset the count), two in a row do;
+  // with 0 nothing ends it. Landmarks in the prior (the default), so that no landmark leaves with
+  // its anchor meanwhile (30 landmarks: the prior's dense landmark block is slow).
   SwfOptions options;
-  options.landmarks_in_prior = true;
   options.max_landmarks = 30;
   testing::ExpectTheGateEndsATrackAfterItsFramesToEndInARow<Swf>(
       options, [](const Swf& swf, int64_t track) { return swf.LandmarkTracked(track); });
@@ -216,15 +216,16 @@ void ExpectLandmarksOutliveTheirAnchor(const SwfOptions& base, const SwfOptions&
 }
 
 TEST(SwfWindow, ReanchoredLandmarksOutliveTheirAnchor) {
-  SwfOptions options;
+  SwfOptions options = SwfOptions::FixedLagOdometry();
   options.reanchor_landmarks = true;
-  ExpectLandmarksOutliveTheirAnchor(SwfOptions{}, options);
+  ExpectLandmarksOutliveTheirAnchor(SwfOptions::FixedLagOdometry(), options);
 }
 
 TEST(SwfWindow, LandmarksInThePriorOutliveTheirAnchor) {
   // Anchored in a constant copy, a landmark stays one variable while states leave. (30
-  // landmarks, not 100: the prior's dense landmark block makes the smoother ~8x slower.)
-  SwfOptions options;
+  // landmarks, not 100: the prior's dense landmark block makes the smoother ~8x slower.) Only
+  // this one change against the fixed-lag smoother, whose keyframes are the same.
+  SwfOptions options = SwfOptions::FixedLagOdometry();
   options.max_landmarks = 30;
   SwfOptions kept = options;
   kept.landmarks_in_prior = true;
@@ -236,9 +237,11 @@ TEST(SwfWindow, NonKeyframesWaitTheirLagThenLeaveIntoThePrior) {
   // non_keyframe_lag frames' solves, so with lag L the window holds at most K + L - 1 states
   // after a frame (K keyframes and newest as without it, plus the L - 1 non-keyframes waiting)
   // and, with L > 1, more than K at times; with L = 1 never more than K. 3 s of the default
-  // world, 30 landmarks (the prior's dense landmark block is slow).
+  // world, 30 landmarks (the prior's dense landmark block is slow), keyframes by 10 px of
+  // parallax (by default every frame is one, and there is no non-keyframe).
   for (const int lag : {1, 3}) {
     SwfOptions options;
+    options.min_keyframe_parallax_px = 10.0;
     options.max_landmarks = 30;
     options.landmarks_in_prior = true;
     options.marginalize_non_keyframes = true;
@@ -268,6 +271,10 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
             EstimatorNames().end());
   EstimatorOptions options;
   EXPECT_NE(dynamic_cast<Swf*>(MakeEstimator("swf", SensorModel{}, options).get()), nullptr);
+  options.swf = SwfOptions::FixedLagOdometry();  // the smoother before issue 16's default
+  EXPECT_NE(dynamic_cast<Swf*>(MakeEstimator("swf", SensorModel{}, options).get()), nullptr);
+  EXPECT_FALSE(options.swf.landmarks_in_prior);
+  EXPECT_EQ(options.swf.gate_frames_to_end_track, 1);
   options.swf.window_size = 1;
   try {
     MakeEstimator("swf", SensorModel{}, options);
@@ -291,6 +298,7 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
         << e.what();
   }
   options = EstimatorOptions{};
+  options.swf = SwfOptions::FixedLagOdometry();
   options.swf.marginalize_non_keyframes = true;  // needs a prior that holds landmarks
   try {
     MakeEstimator("swf", SensorModel{}, options);
@@ -302,8 +310,7 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
         << e.what();
   }
   options = EstimatorOptions{};
-  options.swf.landmarks_in_prior = true;
-  options.swf.transport_null_space = true;  // needs the landmarks at their current values
+  options.swf.first_estimate_landmarks = true;  // transport needs them at their current values
   try {
     MakeEstimator("swf", SensorModel{}, options);
     FAIL() << "transport-null-space with first-estimate landmarks accepted";

@@ -38,11 +38,11 @@ TEST(Variant, ResolveAppliesOverridesOnTopOfTheCommandLinesOptions) {
   given.swf.max_iterations = 7;  // as if --swf.max-iterations 7 were on the command line
   given.ekf.max_features = 33;
   const Variant v =
-      ParseVariant("swf-k20=swf:swf.window-size=20,swf.loss=cauchy,swf.marginalize=false");
+      ParseVariant("swf-k20=swf:swf.window-size=20,swf.loss=cauchy,swf.free-ended-landmarks=true");
   const EstimatorOptions resolved = v.Resolve(given);
   EXPECT_EQ(resolved.swf.window_size, 20);
   EXPECT_EQ(resolved.swf.loss, swf::Loss::kCauchy);
-  EXPECT_FALSE(resolved.swf.marginalize);
+  EXPECT_TRUE(resolved.swf.free_ended_landmarks);
   EXPECT_EQ(resolved.swf.max_iterations, 7);  // not overridden: the command line's value
   EXPECT_EQ(resolved.ekf.max_features, 33);   // another back-end: untouched
   // No overrides: the given options, field for field, as their texts show.

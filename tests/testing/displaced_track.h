@@ -75,16 +75,16 @@ DisplacedTrack FeedDisplacedTrack(const Options& options, int bad_frames, Tracke
 }
 
 /// The rule of gate_frames_to_end_track (EKF and smoother alike), checked with
-/// FeedDisplacedTrack<E>(options with the N under test, bad_frames, tracked): with the options'
-/// own value (1, today's) one displaced frame ends the track; with 2 one frame does not (the
-/// clean frames after it reset the count) and two in a row do; with 0 three do not. Every
-/// displaced frame is counted as a rejection.
+/// FeedDisplacedTrack<E>(options with the N under test, bad_frames, tracked): with 1 (XIVO's
+/// rule) one displaced frame ends the track; with 2 one frame does not (the clean frames after
+/// it reset the count) and two in a row do; with 0 three do not. Every displaced frame is
+/// counted as a rejection. The options' own value of N does not matter.
 template <typename E, typename Options, typename Tracked>
 void ExpectTheGateEndsATrackAfterItsFramesToEndInARow(Options options, Tracked tracked) {
   const auto feed = [&](const Options& o, int bad_frames) {
     return FeedDisplacedTrack<E>(o, bad_frames, tracked);
   };
-  ASSERT_EQ(options.gate_frames_to_end_track, 1);
+  options.gate_frames_to_end_track = 1;
   const DisplacedTrack clean = feed(options, 0);
   EXPECT_TRUE(clean.tracked_after);
   const DisplacedTrack ended = feed(options, 1);
