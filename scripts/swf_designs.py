@@ -2,15 +2,17 @@
 """The smoother's designs against the EKF on paired 80 s trials: ATE against CPU (docs/swf.md).
 
 usage: scripts/swf_designs.py --out DIR [--viomc build/experiments/viomc] [--jobs 2]
-           --design NAME=OPTION=VALUE,... [--design ...]
+           [--trial-set screen|sigmas] --design NAME=OPTION=VALUE,... [--design ...]
 
 Every design is `swf` with the given options (as `viomc run --variant NAME=swf:...`), run with
-`ekf` on the same eight trials of the noise sweep (master seed 0): world 0 at 1 px, trials 0-3 of
-setting 3; world 1 at 1 px, trials 0-1; world 0 at 2 px, trials 0-1 of setting 7. A run whose
-DIR/NAME-wW-pP-tI/metrics.json exists is not repeated. Writes DIR/designs.csv (per design: mean
-ATE, mean paired ATE ratio to the EKF, trials better than the EKF, mean pose and yaw NEES, CPU
-user seconds per trial) and DIR/designs.png (the ratio against the CPU). Needs matplotlib
-(/usr/bin/python3 on Debian).
+`ekf` on the same trials of the noise sweep (master seed 0). --trial-set screen (the default):
+eight trials, world 0 at 1 px, trials 0-3 of setting 3; world 1 at 1 px, trials 0-1; world 0 at
+2 px, trials 0-1 of setting 7. --trial-set sigmas: world 0, trials 0-3 of the settings at 0.5, 1
+and 2 px (1, 3 and 7), the first four trials of each of those settings in `viomc sweep --preset
+noise`. A run whose DIR/NAME-wW-pP-tI/metrics.json exists is not repeated. Writes DIR/designs.csv
+(per design: mean ATE, mean paired ATE ratio to the EKF, trials better than the EKF, mean pose
+and yaw NEES, CPU user seconds per trial, and the mean ATE and pose NEES per sigma) and
+DIR/designs.png (the ratio against the CPU). Needs matplotlib (/usr/bin/python3 on Debian).
 """
 import argparse
 import csv
@@ -21,8 +23,14 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 
 # (world seed, setting index, sigma px, trial index)
-TRIALS = [(0, 3, 1.0, 0), (0, 3, 1.0, 1), (0, 3, 1.0, 2), (0, 3, 1.0, 3),
-          (1, 3, 1.0, 0), (1, 3, 1.0, 1), (0, 7, 2.0, 0), (0, 7, 2.0, 1)]
+TRIAL_SETS = {
+    "screen": [(0, 3, 1.0, 0), (0, 3, 1.0, 1), (0, 3, 1.0, 2), (0, 3, 1.0, 3),
+               (1, 3, 1.0, 0), (1, 3, 1.0, 1), (0, 7, 2.0, 0), (0, 7, 2.0, 1)],
+    "sigmas": [(0, setting, sigma, index) for setting, sigma in ((1, 0.5), (3, 1.0), (7, 2.0))
+               for index in range(4)],
+}
+TITLES = {"screen": "8 paired 80 s trials (worlds 0-1, 1 and 2 px)",
+          "sigmas": "12 paired 80 s trials (world 0, 4 each at 0.5, 1 and 2 px)"}
 
 
 def run(viomc, out, name, variant, trial):
@@ -58,8 +66,10 @@ def main():
     parser.add_argument("--out", required=True)
     parser.add_argument("--viomc", default="build/experiments/viomc")
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--trial-set", choices=sorted(TRIAL_SETS), default="screen")
     parser.add_argument("--design", action="append", default=[], help="NAME=OPTION=VALUE,...")
     args = parser.parse_args()
+    trials = TRIAL_SETS[args.trial_set]
     designs = [("ekf", "")]
     for d in args.design:
         name, _, options = d.partition("=")
@@ -67,7 +77,7 @@ def main():
             sys.exit(f"--design {d}: expected NAME=OPTION=VALUE,...")
         designs.append((name, options))
     os.makedirs(args.out, exist_ok=True)
-    jobs = [(name, options, trial) for name, options in designs for trial in TRIALS]
+    jobs = [(name, options, trial) for name, options in designs for trial in trials]
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         results = list(pool.map(lambda j: run(args.viomc, args.out, *j), jobs))
     by_design = {}
@@ -85,6 +95,10 @@ def main():
                      "nees_pose": mean([m["nees_pose_mean"] for m, _ in r]),
                      "nees_yaw": mean([m["nees_yaw_mean"] for m, _ in r]),
                      "cpu_s": mean([c for _, c in r])})
+        for sigma in sorted({t[2] for t in trials}):
+            at = [m for (m, _), t in zip(r, trials) if t[2] == sigma]
+            rows[-1][f"ate_mm_p{sigma:g}"] = 1e3 * mean([m["ate_se3_rmse"] for m in at])
+            rows[-1][f"nees_pose_p{sigma:g}"] = mean([m["nees_pose_mean"] for m in at])
     with open(os.path.join(args.out, "designs.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -107,7 +121,7 @@ def main():
     ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("CPU user s per 80 s trial")
     ax.set_ylabel("mean paired ATE / EKF's")
-    ax.set_title("swf designs on 8 paired 80 s trials (worlds 0-1, 1 and 2 px)")
+    ax.set_title("swf designs on " + TITLES[args.trial_set])
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "designs.png"), dpi=120)
 
