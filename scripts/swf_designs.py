@@ -111,9 +111,13 @@ def main():
     import matplotlib.ticker
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for row in rows:
-        ax.plot(row["cpu_s"], row["ratio_to_ekf"], "o", color="C3" if row["design"] == "ekf" else "C0")
-        ax.annotate(row["design"], (row["cpu_s"], row["ratio_to_ekf"]), fontsize=7,
-                    xytext=(4, 2), textcoords="offset points")
+        # The default smoother (the design named "default") stands out, its label below the point.
+        default = row["design"] == "default"
+        color = "C3" if row["design"] == "ekf" else "C2" if default else "C0"
+        ax.plot(row["cpu_s"], row["ratio_to_ekf"], "o", color=color, ms=8 if default else 6)
+        ax.annotate(row["design"], (row["cpu_s"], row["ratio_to_ekf"]), fontsize=8 if default else 7,
+                    xytext=(-14, -13) if default else (4, 2), textcoords="offset points",
+                    color=color if default else "black")
     ax.axhline(1.0, color="gray", lw=0.8)
     ax.set_yscale("log")
     ax.set_yticks([1, 1.25, 1.5, 2, 3, 4, 6])
