@@ -24,8 +24,8 @@ struct SwfOptions {
   // frame replaces it (its IMU interval is merged into the next one, its sightings dropped).
   double min_keyframe_parallax_px = 0.0;  ///< mean rotation-compensated parallax to the previous
                                           ///< keyframe, px, [0, 1000]; 0 keeps every frame
-  double max_keyframe_interval_s = 0.5;    ///< time since the previous keyframe, s, (0, 100]
-  int min_keyframe_tracks = 20;            ///< fewer tracks shared with it than this, [0, 100000]
+  double max_keyframe_interval_s = 0.5;   ///< time since the previous keyframe, s, (0, 100]
+  int min_keyframe_tracks = 20;           ///< fewer tracks shared with it than this, [0, 100000]
   // Landmarks.
   int max_landmarks = 100;  ///< landmarks in the window, [1, 100000]
   /// A landmark whose track ended (the tracker lost it, or the gate ended it) stops counting
@@ -80,10 +80,10 @@ struct SwfOptions {
                                     ///< (0, 1]; 1 disables it
   /// The gate ends a track (it gets no more sightings) once it has rejected a sighting of it in
   /// this many consecutive frames, [0, 1000]; 0: never (a rejected sighting is only removed);
-  /// 1: at its first rejection (XIVO's rule, and the EKF's default). Under Gaussian pixel noise a test fails by chance with
-  /// probability 1 - gate_probability, and a landmark's sightings are tested again in every
-  /// frame, so a long track is often ended by one unlucky pixel; a track that switched to
-  /// another point (an attribution error) fails in every frame from the switch on.
+  /// 1: at its first rejection (XIVO's rule, and the EKF's default). Under Gaussian pixel noise a
+  /// test fails by chance with probability 1 - gate_probability, and a landmark's sightings are
+  /// tested again in every frame, so a long track is often ended by one unlucky pixel; a track that
+  /// switched to another point (an attribution error) fails in every frame from the switch on.
   int gate_frames_to_end_track = 2;
   // Marginalization and solver.
   bool marginalize = true;  ///< marginalize the oldest state into a linear prior; false drops it
