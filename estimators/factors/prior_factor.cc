@@ -1,6 +1,5 @@
 #include "estimators/factors/prior_factor.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -11,6 +10,20 @@
 namespace viomc::estimators::factors {
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+namespace {
+
+/// A pivot's diagonal is at least this fraction of the largest remaining one
+/// (BlockPivotedCholesky): the factor follows the variables' order unless a variable's
+/// remaining information is under a tenth of the largest, which bounds the growth of round-off.
+constexpr double kPivotThreshold = 0.1;
+
+/// The prior's rows go to Ceres in about this many pieces (Pieces): Ceres' cost per pair of
+/// parameter blocks in a residual block is paid once per piece, its cost per entry drops from
+/// n^3 for one piece to ~n^3 / 3 for many.
+constexpr int kPieces = 8;
+
+}  // namespace
 
 PriorFactor::PriorFactor(const std::vector<Variable>& variables, const Eigen::MatrixXd& J,
                          const Eigen::VectorXd& r0)
@@ -28,23 +41,63 @@ PriorFactor::PriorFactor(const std::vector<Variable>& variables, const Eigen::Ma
 std::unique_ptr<PriorFactor> PriorFactor::FromNormalEquations(const NormalEquations& eq) {
   const Eigen::VectorXd d = JacobiScaling(eq.H);
   const Eigen::MatrixXd Hs = d.asDiagonal() * eq.H * d.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (Hs + Hs.transpose()));
-  const Eigen::VectorXd& s = eig.eigenvalues();
-  const double floor = kRelativeEigenvalueFloor * std::max(s.maxCoeff(), 0.0);
-  int kept = 0;
-  for (Eigen::Index i = 0; i < s.size(); ++i) kept += s(i) > floor && s(i) > 0;
-  Eigen::MatrixXd J(kept, eq.Dim());
-  Eigen::VectorXd r0(kept);
+  std::vector<int> sizes;
+  for (const Variable& v : eq.variables) sizes.push_back(v.TangentSize());
+  // Hs has a unit diagonal (where H's is positive), so the floor is relative.
+  const BlockSquareRoot root =
+      BlockPivotedCholesky(Hs, sizes, kRelativeEigenvalueFloor, kPivotThreshold);
+  // R^T r0 = D b* on the pivot columns: forward substitution in pivot order.
   const Eigen::VectorXd b_scaled = d.asDiagonal() * eq.b;
-  int row = 0;
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (!(s(i) > floor && s(i) > 0)) continue;
-    const Eigen::VectorXd u = eig.eigenvectors().col(i);
-    J.row(row) = std::sqrt(s(i)) * (u.array() / d.array()).matrix().transpose();
-    r0(row) = u.dot(b_scaled) / std::sqrt(s(i));
-    ++row;
+  const Eigen::Index rank = root.R.rows();
+  Eigen::VectorXd r0(rank);
+  for (Eigen::Index k = 0; k < rank; ++k) {
+    const int c = root.pivots[k];
+    r0(k) = (b_scaled(c) - root.R.col(c).head(k).dot(r0.head(k))) / root.R(k, c);
   }
-  return std::make_unique<PriorFactor>(eq.variables, J, r0);
+  const Eigen::MatrixXd J = root.R * d.cwiseInverse().asDiagonal();
+  auto prior = std::make_unique<PriorFactor>(eq.variables, J, r0);
+  // The pieces: runs of whole blocks, each at least 1 / kPieces of the rows (Pieces).
+  const int least = static_cast<int>((rank + kPieces - 1) / kPieces);
+  for (const int count : root.block_rows) {
+    if (prior->piece_rows_.empty() || prior->piece_rows_.back() >= least) {
+      prior->piece_rows_.push_back(0);
+    }
+    prior->piece_rows_.back() += count;
+  }
+  return prior;
+}
+
+PriorFactor::PriorFactor(const std::vector<Variable>& variables,
+                         const std::vector<std::vector<double>>& x0, const Eigen::MatrixXd& J,
+                         const Eigen::VectorXd& r0)
+    : PriorFactor(variables, J, r0) {
+  x0_ = x0;
+}
+
+std::vector<std::unique_ptr<PriorFactor>> PriorFactor::Pieces() const {
+  std::vector<std::unique_ptr<PriorFactor>> pieces;
+  std::vector<int> rows = piece_rows_;
+  if (rows.empty()) rows.push_back(static_cast<int>(J_.rows()));
+  Eigen::Index begin = 0;
+  for (const int count : rows) {
+    if (count == 0) continue;
+    const auto block = J_.middleRows(begin, count);
+    std::vector<Variable> variables;
+    std::vector<std::vector<double>> x0;
+    std::vector<int> columns;
+    for (size_t k = 0; k < variables_.size(); ++k) {
+      const int size = variables_[k].TangentSize();
+      if ((block.middleCols(offsets_[k], size).array() == 0.0).all()) continue;
+      variables.push_back(variables_[k]);
+      x0.push_back(x0_[k]);
+      for (int i = 0; i < size; ++i) columns.push_back(offsets_[k] + i);
+    }
+    Eigen::MatrixXd J(count, static_cast<Eigen::Index>(columns.size()));
+    for (size_t i = 0; i < columns.size(); ++i) J.col(i) = block.col(columns[i]);
+    pieces.push_back(std::make_unique<PriorFactor>(variables, x0, J, r0_.segment(begin, count)));
+    begin += count;
+  }
+  return pieces;
 }
 
 std::vector<double*> PriorFactor::Blocks() const {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "estimators/factors/normal_equations.h"
 
@@ -25,6 +26,29 @@ Eigen::VectorXd JacobiScaling(const Eigen::MatrixXd& H);
 Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& H);
 /// The same for a 3x3 block (a landmark's), without heap allocation.
 Eigen::Matrix3d ScaledPseudoInverse3(const Eigen::Matrix3d& H);
+
+/// A rank-revealing square root A ~ R^T R of a symmetric positive semi-definite A (n x n) whose
+/// columns form consecutive blocks (a variable each): BlockPivotedCholesky.
+struct BlockSquareRoot {
+  Eigen::MatrixXd R;            ///< rank x n: one row per pivot, in pivot order
+  std::vector<int> pivots;      ///< the column of each row's pivot (R(k, pivots[k]) > 0)
+  std::vector<int> blocks;      ///< runs of rows whose pivots are in one block: that block
+  std::vector<int> block_rows;  ///< and the number of rows in the run
+};
+
+/// Pivoted Cholesky with the pivots taken block by block where that is safe: at each step the
+/// largest remaining diagonal d_max of the Schur complement S is found; if d_max <= `floor` the
+/// factor stops (S_left = the rest, PSD, trace <= (n - rank) * floor: A = R^T R + S_left).
+/// Otherwise the pivot is the column of the earliest block whose diagonal is at least
+/// `threshold` * d_max (the largest of that block's), row = S(c, :) / sqrt(S_cc), S -= row^T row.
+/// threshold = 1 is the classic rank-revealing choice (the largest diagonal each step);
+/// a smaller one follows the block order more closely, so the rows of the first pivots' block
+/// read every column while the last ones read few (R is upper triangular in pivot order), at a
+/// growth of round-off bounded by 1 / threshold per step. Taking the blocks strictly in order
+/// instead would pivot on round-off (a near-zero diagonal while large ones remain) and lose
+/// the positive semi-definiteness of S. Cost n^3 / 3.
+BlockSquareRoot BlockPivotedCholesky(const Eigen::MatrixXd& A, const std::vector<int>& block_sizes,
+                                     double floor, double threshold);
 
 /// Marginalizes the first `count` variables of `eq` (eq. schur).
 NormalEquations SchurComplement(const NormalEquations& eq, int count);

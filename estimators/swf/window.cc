@@ -46,7 +46,8 @@ void Window::Reset(const core::NavState& x0) {
   }
   states_.clear();
   prior_.reset();
-  prior_block_ = nullptr;
+  prior_pieces_.clear();
+  prior_blocks_.clear();
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -97,16 +98,20 @@ void Window::SetImu(size_t i, std::unique_ptr<factors::ImuFactor> imu) {
 }
 
 void Window::SetPrior(std::unique_ptr<factors::PriorFactor> prior) {
-  RemoveResidual(prior_block_);
-  prior_block_ = nullptr;
+  for (ceres::ResidualBlockId block : prior_blocks_) RemoveResidual(block);
+  prior_blocks_.clear();
   prior_ = std::move(prior);
+  prior_pieces_.clear();
   if (prior_ && prior_->num_residuals() > 0) {
-    prior_block_ = problem_->AddResidualBlock(prior_.get(), nullptr, prior_->Blocks());
+    prior_pieces_ = prior_->Pieces();
+    for (const auto& piece : prior_pieces_) {
+      prior_blocks_.push_back(problem_->AddResidualBlock(piece.get(), nullptr, piece->Blocks()));
+    }
   }
 }
 
 bool Window::InPrior(const Landmark& l) const {
-  if (!prior_block_) return false;
+  if (prior_blocks_.empty()) return false;
   for (const factors::Variable& v : prior_->variables()) {
     if (v.values == l.inverse_depth) return true;
   }
@@ -120,7 +125,7 @@ void Window::AnchorAt(Landmark* l, int64_t anchor_id) {
 }
 
 bool Window::InPrior(const State& s) const {
-  if (!prior_block_) return false;
+  if (prior_blocks_.empty()) return false;
   for (const factors::Variable& v : prior_->variables()) {
     if (v.values == s.pose || v.values == s.motion) return true;
   }
@@ -325,7 +330,7 @@ void Window::RemoveLandmark(int64_t track_id) {
 }
 
 void Window::AppendPrior(std::vector<FactorRef>* factors) const {
-  if (prior_block_) factors->push_back({prior_.get(), nullptr, prior_->Blocks()});
+  if (!prior_blocks_.empty()) factors->push_back({prior_.get(), nullptr, prior_->Blocks()});
 }
 
 void Window::AppendImu(size_t i, std::vector<FactorRef>* factors) const {
@@ -338,7 +343,8 @@ FactorRef Window::SightingFactor(const Sighting& s) const {
 
 std::vector<FactorRef> Window::AllFactors() const {
   std::vector<FactorRef> factors;
-  AppendPrior(&factors);
+  for (const auto& piece : prior_pieces_)
+    factors.push_back({piece.get(), nullptr, piece->Blocks()});
   for (size_t i = 1; i < states_.size(); ++i) AppendImu(i, &factors);
   for (const auto& [track, l] : landmarks_) {
     for (const Sighting& s : l->sightings) factors.push_back(SightingFactor(s));

@@ -129,7 +129,9 @@ class Window {
   bool InPrior(const State& s) const;
   /// True when the prior constrains landmark l (a variable of the prior: never removed while so).
   bool InPrior(const Landmark& l) const;
-  const factors::PriorFactor* prior() const { return prior_block_ ? prior_.get() : nullptr; }
+  const factors::PriorFactor* prior() const {
+    return prior_blocks_.empty() ? nullptr : prior_.get();
+  }
 
   /// Records the frame's tracks in the newest state: a sighting for each landmark (unless its
   /// track was ended), a pending sighting otherwise; pending tracks the frame lacks are dropped.
@@ -169,7 +171,7 @@ class Window {
   void AppendImu(size_t i, std::vector<factors::FactorRef>* factors) const;
   /// A sighting's residual block.
   factors::FactorRef SightingFactor(const Sighting& s) const;
-  /// Every residual block of the window: the prior, the IMU factors, the sightings.
+  /// Every residual block of the window: the prior (its pieces), the IMU factors, the sightings.
   std::vector<factors::FactorRef> AllFactors() const;
 
  private:
@@ -191,7 +193,9 @@ class Window {
   std::map<int64_t, std::vector<PendingSighting>> pending_;
   std::set<int64_t> ended_;  ///< tracks ended by the gate
   std::unique_ptr<factors::PriorFactor> prior_;
-  ceres::ResidualBlockId prior_block_ = nullptr;
+  /// The prior in the problem: its pieces (PriorFactor::Pieces), one residual block each.
+  std::vector<std::unique_ptr<factors::PriorFactor>> prior_pieces_;
+  std::vector<ceres::ResidualBlockId> prior_blocks_;
   int64_t next_state_id_ = 0;
   bool fixed_anchors_ = false;
   /// The landmarks' parameter blocks: slot k is landmark_values_[3k, 3k + 3), `slots`

@@ -10,7 +10,7 @@ viomc_add_test(viomc_ekf_updater_test SOURCES ekf_updater_test.cc LIBS viomc_exp
 viomc_add_test(viomc_factors_test
                SOURCES factors/pose_manifold_test.cc factors/imu_factor_test.cc
                        factors/reprojection_factor_test.cc factors/prior_factor_test.cc
-                       factors/point_reprojection_factor_test.cc
+                       factors/point_reprojection_factor_test.cc factors/schur_complement_test.cc
                LIBS viomc_estimators)
 viomc_add_test(viomc_imu_preintegration_test SOURCES factors/imu_preintegration_test.cc
                LIBS viomc_estimators viomc_simulation)
