@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Issue 21's study, run across working sessions on machines that do not keep files between them:
+# three sweeps, resumed from checkpoints kept in the repository (data/paper-study/, xz-compressed).
+#   paper      viomc sweep --preset paper --estimators ekf,swf --bound           (100 trials)
+#   insertion  viomc sweep --preset noise --estimators ekf --variant ekf-xivo=... (100 trials; the
+#              XIVO-style insertion next to the joint one, paired: the ekf rows are the paper's)
+#   batch      viomc sweep --preset noise --estimators batch --trials 20 --bound (the paper's
+#              first 20 trials of each noise setting: paired with its ekf and swf rows)
+# Usage: scripts/paper_study.sh [run|save|status] [--jobs J]
+#   run     (default) set up and build, restore each sweep's checkpoints from data/paper-study/
+#           into out/paper-study/ where the folder is missing, then run the sweeps in turn, each
+#           with --resume when its folder exists (a stop loses only the trials in flight)
+#   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them)
+#   status  the settings each sweep has finished
+# The trials are reproducible bit for bit only by the same estimator code: run refuses to resume
+# a sweep whose manifest names a commit from which the trial code (core, simulation, estimators,
+# evaluation, and the trial runner, metrics, bound, presets and sums of experiments/) differs.
+# Environment: VIOMC_STUDY_OUT (default out/paper-study), VIOMC_STUDY_DATA (default
+#   data/paper-study), VIOMC_BUILD_DIR (default build/).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+out=${VIOMC_STUDY_OUT:-$root/out/paper-study}
+data=${VIOMC_STUDY_DATA:-$root/data/paper-study}
+viomc=${VIOMC_BUILD_DIR:-$root/build}/experiments/viomc
+command=run
+jobs=$(nproc)
+while (($#)); do
+  case $1 in
+    run | save | status) command=$1 ;;
+    --jobs) jobs=${2:?--jobs needs a value}; shift ;;
+    *) echo "paper_study.sh: unknown argument '$1' (run, save, status, --jobs J)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+names=(paper insertion batch)
+arguments() {
+  case $1 in
+    paper) echo "--preset paper --estimators ekf,swf --bound" ;;
+    insertion) echo "--preset noise --estimators ekf,ekf-xivo --trials 100" \
+                    "--variant ekf-xivo=ekf:ekf.insertion=subfilter,ekf.candidate-order=confident" ;;
+    batch) echo "--preset noise --estimators batch --trials 20 --bound" ;;
+  esac
+}
+trial_code=(core simulation estimators evaluation experiments/trial_runner.cc
+            experiments/trial_runner.h experiments/trial_metrics.cc experiments/trial_metrics.h
+            experiments/cramer_rao.cc experiments/cramer_rao.h experiments/sweep_presets.cc
+            experiments/exact_sums.cc experiments/checkpoint.cc)
+
+case $command in
+  save)
+    for name in "${names[@]}"; do
+      [ -f "$out/$name/manifest.json" ] || continue
+      mkdir -p "$data/$name/state"
+      cp "$out/$name/manifest.json" "$data/$name/manifest.json"
+      for f in "$out/$name"/state/setting-*.txt; do
+        [ -f "$f" ] || continue
+        xz -9 -c "$f" > "$data/$name/state/$(basename "$f").xz"
+      done
+      echo "save: $name: $(ls "$data/$name/state" | wc -l) settings' checkpoints in $data/$name"
+    done
+    exit 0 ;;
+  status)
+    for name in "${names[@]}"; do
+      dir=$out/$name
+      [ -d "$dir/state" ] || { echo "$name: not started"; continue; }
+      for f in "$dir"/state/setting-*.txt; do
+        [ -f "$f" ] || continue
+        echo "$name: $(basename "$f" .txt): $(sed -n 's/^rows //p' "$f") rows"
+      done
+    done
+    exit 0 ;;
+esac
+
+"$root/scripts/setup.sh"
+for name in "${names[@]}"; do
+  dir=$out/$name
+  if [ ! -d "$dir" ] && [ -f "$data/$name/manifest.json" ]; then
+    mkdir -p "$dir/state"
+    cp "$data/$name/manifest.json" "$dir/"
+    for f in "$data/$name"/state/*.xz; do
+      [ -f "$f" ] && xz -d -c "$f" > "$dir/state/$(basename "$f" .xz)"
+    done
+    echo "run: $name restored from $data/$name"
+  fi
+  resume=()
+  if [ -f "$dir/manifest.json" ]; then
+    commit=$(sed -n 's/.*"git_commit": "\([0-9a-f]*\)".*/\1/p' "$dir/manifest.json")
+    if [ -n "$commit" ] && ! git -C "$root" diff --quiet "$commit" HEAD -- "${trial_code[@]}"; then
+      echo "paper_study.sh: $dir was started at $commit, and the trial code has changed since" \
+           "(git diff $commit HEAD -- ${trial_code[*]}): its trials would not be the same" >&2
+      exit 2
+    fi
+    resume=(--resume)
+  fi
+  # shellcheck disable=SC2046
+  "$viomc" sweep $(arguments "$name") --jobs "$jobs" --progress lines --out "$dir" "${resume[@]}"
+done
+echo "run: the three sweeps are complete in $out"
