@@ -250,8 +250,7 @@ TEST(SwfWindow, NonKeyframesWaitTheirLagThenLeaveIntoThePrior) {
     const simulation::TrialData trial =
         simulation::MakeTrial(world, simulation::TrialOptions{}, {});
     Swf swf(experiments::SensorsFor(world.options, simulation::TrialOptions{}, 1.0), options);
-    swf.Initialize(simulation::GroundTruth(world, trial.imu)[0],
-                   experiments::RunOptions{}.Prior());
+    swf.Initialize(simulation::GroundTruth(world, trial.imu)[0], experiments::RunOptions{}.Prior());
     int most = 0;
     testing::FeedTrialUntil(trial, 3'000'000'000, &swf, [&] {
       most = std::max(most, swf.WindowStates());
@@ -304,9 +303,9 @@ TEST(SwfTrials, FactoryMakesTheSmootherAndRejectsBadOptions) {
     MakeEstimator("swf", SensorModel{}, options);
     FAIL() << "marginalize-non-keyframes without landmarks-in-prior accepted";
   } catch (const core::InvalidInput& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(
-                  "--swf.marginalize-non-keyframes needs landmarks-in-prior", 0),
-              0u)
+    EXPECT_EQ(
+        std::string(e.what()).rfind("--swf.marginalize-non-keyframes needs landmarks-in-prior", 0),
+        0u)
         << e.what();
   }
   options = EstimatorOptions{};
