@@ -6,11 +6,12 @@
 #              XIVO-style insertion next to the joint one, paired: the ekf rows are the paper's)
 #   batch      viomc sweep --preset noise --estimators batch --trials 20 --bound (the paper's
 #              first 20 trials of each noise setting: paired with its ekf and swf rows)
-# Usage: scripts/paper_study.sh [run|save|status] [--jobs J]
+# Usage: scripts/paper_study.sh [run|save|restore|status] [--jobs J]
 #   run     (default) set up and build, restore each sweep's checkpoints from data/paper-study/
 #           into out/paper-study/ where the folder is missing, then run the sweeps in turn, each
 #           with --resume when its folder exists (a stop loses only the trials in flight)
 #   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them)
+#   restore only the restoring step of run (e.g. to resume by hand or to read a partial run)
 #   status  the settings each sweep has finished
 # The trials are reproducible bit for bit only by the same estimator code: run refuses to resume
 # a sweep whose manifest names a commit from which the trial code (core, simulation, estimators,
@@ -26,9 +27,10 @@ command=run
 jobs=$(nproc)
 while (($#)); do
   case $1 in
-    run | save | status) command=$1 ;;
+    run | save | restore | status) command=$1 ;;
     --jobs) jobs=${2:?--jobs needs a value}; shift ;;
-    *) echo "paper_study.sh: unknown argument '$1' (run, save, status, --jobs J)" >&2; exit 2 ;;
+    *) echo "paper_study.sh: unknown argument '$1' (run, save, restore, status, --jobs J)" >&2
+       exit 2 ;;
   esac
   shift
 done
@@ -72,17 +74,26 @@ case $command in
     exit 0 ;;
 esac
 
-"$root/scripts/setup.sh"
-for name in "${names[@]}"; do
-  dir=$out/$name
+restore() {
+  local name=$1 dir=$out/$1 f
   if [ ! -d "$dir" ] && [ -f "$data/$name/manifest.json" ]; then
     mkdir -p "$dir/state"
     cp "$data/$name/manifest.json" "$dir/"
     for f in "$data/$name"/state/*.xz; do
       [ -f "$f" ] && xz -d -c "$f" > "$dir/state/$(basename "$f" .xz)"
     done
-    echo "run: $name restored from $data/$name"
+    echo "paper_study.sh: $name restored from $data/$name into $dir"
   fi
+}
+if [ "$command" = restore ]; then
+  for name in "${names[@]}"; do restore "$name"; done
+  exit 0
+fi
+
+"$root/scripts/setup.sh"
+for name in "${names[@]}"; do
+  dir=$out/$name
+  restore "$name"
   resume=()
   if [ -f "$dir/manifest.json" ]; then
     commit=$(sed -n 's/.*"git_commit": "\([0-9a-f]*\)".*/\1/p' "$dir/manifest.json")
@@ -96,4 +107,4 @@ for name in "${names[@]}"; do
   # shellcheck disable=SC2046
   "$viomc" sweep $(arguments "$name") --jobs "$jobs" --progress lines --out "$dir" "${resume[@]}"
 done
-echo "run: the three sweeps are complete in $out"
+echo "paper_study.sh: the three sweeps are complete in $out"
