@@ -6,10 +6,12 @@
 #              XIVO-style insertion next to the joint one, paired: the ekf rows are the paper's)
 #   batch      viomc sweep --preset noise --estimators batch --trials 20 --bound (the paper's
 #              first 20 trials of each noise setting: paired with its ekf and swf rows)
-# Usage: scripts/paper_study.sh [run|save|restore|status] [--jobs J]
+# Usage: scripts/paper_study.sh [run|save|restore|status] [--jobs J] [SWEEP...]
 #   run     (default) set up and build, restore each sweep's checkpoints from data/paper-study/
 #           into out/paper-study/ where the folder is missing, then run the sweeps in turn, each
-#           with --resume when its folder exists (a stop loses only the trials in flight)
+#           with --resume when its folder exists (a stop loses only the trials in flight);
+#           SWEEP... (paper, insertion, batch) picks the sweeps and their order (default all
+#           three in that order)
 #   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them)
 #   restore only the restoring step of run (e.g. to resume by hand or to read a partial run)
 #   status  the settings each sweep has finished
@@ -25,11 +27,14 @@ data=${VIOMC_STUDY_DATA:-$root/data/paper-study}
 viomc=${VIOMC_BUILD_DIR:-$root/build}/experiments/viomc
 command=run
 jobs=$(nproc)
+chosen=()
 while (($#)); do
   case $1 in
     run | save | restore | status) command=$1 ;;
     --jobs) jobs=${2:?--jobs needs a value}; shift ;;
-    *) echo "paper_study.sh: unknown argument '$1' (run, save, restore, status, --jobs J)" >&2
+    paper | insertion | batch) chosen+=("$1") ;;
+    *) echo "paper_study.sh: unknown argument '$1' (run, save, restore, status, --jobs J," \
+            "paper, insertion, batch)" >&2
        exit 2 ;;
   esac
   shift
@@ -91,6 +96,7 @@ if [ "$command" = restore ]; then
 fi
 
 "$root/scripts/setup.sh"
+((${#chosen[@]})) && names=("${chosen[@]}")
 for name in "${names[@]}"; do
   dir=$out/$name
   restore "$name"
@@ -107,4 +113,4 @@ for name in "${names[@]}"; do
   # shellcheck disable=SC2046
   "$viomc" sweep $(arguments "$name") --jobs "$jobs" --progress lines --out "$dir" "${resume[@]}"
 done
-echo "paper_study.sh: the three sweeps are complete in $out"
+echo "paper_study.sh: ${names[*]} complete in $out"
