@@ -6,12 +6,14 @@
 #              XIVO-style insertion next to the joint one, paired: the ekf rows are the paper's)
 #   batch      viomc sweep --preset noise --estimators batch --trials 20 --bound (the paper's
 #              first 20 trials of each noise setting: paired with its ekf and swf rows)
-# Usage: scripts/paper_study.sh [run|save|restore|status] [--jobs J] [SWEEP...]
+# Usage: scripts/paper_study.sh [run|save|restore|status] [--jobs J] [--save-every MIN] [SWEEP...]
 #   run     (default) set up and build, restore each sweep's checkpoints from data/paper-study/
 #           into out/paper-study/ where the folder is missing, then run the sweeps in turn, each
 #           with --resume when its folder exists (a stop loses only the trials in flight);
 #           SWEEP... (paper, insertion, batch) picks the sweeps and their order (default all
-#           three in that order)
+#           three in that order); --save-every MIN also saves every MIN minutes while the
+#           sweeps run, and once at the end (default 0: never; a session's stop then loses
+#           everything since the last save by hand). run builds the program alone.
 #   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them)
 #   restore only the restoring step of run (e.g. to resume by hand or to read a partial run)
 #   status  the settings each sweep has finished
@@ -27,14 +29,22 @@ data=${VIOMC_STUDY_DATA:-$root/data/paper-study}
 viomc=${VIOMC_BUILD_DIR:-$root/build}/experiments/viomc
 command=run
 jobs=$(nproc)
+save_every=0
 chosen=()
 while (($#)); do
   case $1 in
     run | save | restore | status) command=$1 ;;
     --jobs) jobs=${2:?--jobs needs a value}; shift ;;
+    --save-every)
+      save_every=${2:?--save-every needs a value}
+      [[ $save_every =~ ^[0-9]+$ ]] || {
+        echo "paper_study.sh: --save-every '$save_every': a whole number of minutes" >&2
+        exit 2
+      }
+      shift ;;
     paper | insertion | batch) chosen+=("$1") ;;
     *) echo "paper_study.sh: unknown argument '$1' (run, save, restore, status, --jobs J," \
-            "paper, insertion, batch)" >&2
+            "--save-every MIN, paper, insertion, batch)" >&2
        exit 2 ;;
   esac
   shift
@@ -59,10 +69,14 @@ case $command in
     for name in "${names[@]}"; do
       [ -f "$out/$name/manifest.json" ] || continue
       mkdir -p "$data/$name/state"
-      cp "$out/$name/manifest.json" "$data/$name/manifest.json"
+      # Each file through a temporary one and a rename, so a save cut off (or two at once)
+      # leaves the last complete copy.
+      cp "$out/$name/manifest.json" "$data/$name/manifest.json.tmp-$$"
+      mv "$data/$name/manifest.json.tmp-$$" "$data/$name/manifest.json"
       for f in "$out/$name"/state/setting-*.txt; do
         [ -f "$f" ] || continue
-        xz -9 -c "$f" > "$data/$name/state/$(basename "$f").xz"
+        target=$data/$name/state/$(basename "$f").xz
+        xz -9 -c "$f" > "$target.tmp-$$" && mv "$target.tmp-$$" "$target"
       done
       echo "save: $name: $(ls "$data/$name/state" | wc -l) settings' checkpoints in $data/$name"
     done
@@ -95,8 +109,13 @@ if [ "$command" = restore ]; then
   exit 0
 fi
 
-"$root/scripts/setup.sh"
+VIOMC_BUILD_TARGETS=viomc "$root/scripts/setup.sh"
 ((${#chosen[@]})) && names=("${chosen[@]}")
+if ((save_every > 0)); then
+  (while sleep $((save_every * 60)); do "$0" save; done) &
+  saver=$!
+  trap 'kill "$saver" 2>/dev/null; "$0" save' EXIT
+fi
 for name in "${names[@]}"; do
   dir=$out/$name
   restore "$name"

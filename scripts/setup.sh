@@ -2,7 +2,8 @@
 # Installs the Debian packages viomc needs (only those missing), then configures and builds it
 # (Release, ccache). Usage: scripts/setup.sh [extra cmake arguments]
 # chromium is for the test that renders the report's index.html headless.
-# Environment: VIOMC_BUILD_DIR (default build/), VIOMC_EXTRA_PACKAGES (more Debian packages).
+# Environment: VIOMC_BUILD_DIR (default build/), VIOMC_EXTRA_PACKAGES (more Debian packages),
+#   VIOMC_BUILD_TARGETS (default: all targets; e.g. viomc for the program alone).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${VIOMC_BUILD_DIR:-$root/build}
@@ -27,5 +28,7 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 # Paths relative to the checkout, so clones and worktrees elsewhere share the cache.
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$root}
 cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build_dir" -j"$(nproc)" -- --no-print-directory
+# shellcheck disable=SC2086
+cmake --build "$build_dir" -j"$(nproc)" ${VIOMC_BUILD_TARGETS:+--target $VIOMC_BUILD_TARGETS} \
+  -- --no-print-directory
 echo "setup: built into $build_dir"
