@@ -10,13 +10,14 @@
 #   run     (default) set up and build, restore each sweep's checkpoints from data/paper-study/
 #           into out/paper-study/ where the folder is missing, then run the sweeps in turn, each
 #           with --resume when its folder exists (a stop loses only the trials in flight);
-#           SWEEP... (paper, insertion, batch) picks the sweeps and their order (default all
-#           three in that order); --save-every MIN also saves every MIN minutes while the
-#           sweeps run, and once at the end (default 0: never; a session's stop then loses
-#           everything since the last save by hand). run builds the program alone.
+#           --save-every MIN also saves every MIN minutes while the sweeps run, and once at
+#           the end (default 0: never; a session's stop then loses everything since the last
+#           save by hand). run builds the program alone.
 #   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them)
 #   restore only the restoring step of run (e.g. to resume by hand or to read a partial run)
 #   status  the settings each sweep has finished
+# SWEEP... (paper, insertion, batch) picks the sweeps of any command, and run's order (default:
+# all three in that order).
 # The trials are reproducible bit for bit only by the same estimator code: run refuses to resume
 # a sweep whose manifest names a commit from which the trial code (core, simulation, estimators,
 # evaluation, and the trial runner, metrics, bound, presets and sums of experiments/) differs.
@@ -51,6 +52,7 @@ while (($#)); do
 done
 
 names=(paper insertion batch)
+((${#chosen[@]})) && names=("${chosen[@]}")
 arguments() {
   case $1 in
     paper) echo "--preset paper --estimators ekf,swf --bound" ;;
@@ -78,7 +80,8 @@ case $command in
         target=$data/$name/state/$(basename "$f").xz
         xz -9 -c "$f" > "$target.tmp-$$" && mv "$target.tmp-$$" "$target"
       done
-      echo "save: $name: $(ls "$data/$name/state" | wc -l) settings' checkpoints in $data/$name"
+      saved=("$data/$name"/state/*.xz)
+      echo "save: $name: ${#saved[@]} settings' checkpoints in $data/$name"
     done
     exit 0 ;;
   status)
@@ -110,7 +113,6 @@ if [ "$command" = restore ]; then
 fi
 
 VIOMC_BUILD_TARGETS=viomc "$root/scripts/setup.sh"
-((${#chosen[@]})) && names=("${chosen[@]}")
 if ((save_every > 0)); then
   (while sleep $((save_every * 60)); do "$0" save; done) &
   saver=$!
