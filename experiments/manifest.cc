@@ -89,7 +89,7 @@ std::string Manifest::ToJson() const {
   j["estimators"] = estimators;
   j["trials"] = trials;
   j["seed"] = seed;
-  j["world_seed"] = world_seed;
+  if (scenario.empty()) j["world_seed"] = world_seed;  // a scenario's files fix its world
   j["shard"] = shard;
   j["num_shards"] = num_shards;
   if (!scenario.empty()) j["scenario"] = scenario;  // absent for a simulated world
@@ -127,7 +127,7 @@ Manifest Manifest::FromJson(const std::string& text, const std::string& where) {
     if (m.estimators.empty()) throw InvalidInput(where + ": the sweep names no estimator");
     m.trials = static_cast<int>(IntegerAt(j, "trials", 2, 1000000, where));
     m.seed = SeedAt(j, "seed", where);
-    m.world_seed = SeedAt(j, "world_seed", where);
+    if (!j.contains("scenario")) m.world_seed = SeedAt(j, "world_seed", where);
     m.num_shards = static_cast<int>(IntegerAt(j, "num_shards", 1, 1000000, where));
     m.shard = static_cast<int>(IntegerAt(j, "shard", 0, m.num_shards - 1, where));
     if (j.contains("scenario")) m.scenario = j.at("scenario").get<std::string>();

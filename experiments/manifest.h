@@ -21,6 +21,7 @@ struct Manifest {
   std::vector<SweepSetting> settings;
   std::vector<std::string> estimators;
   int trials = 0;
+  /// world_seed: the simulated world's seed; 0 and not written for a --scenario sweep.
   uint64_t seed = 0, world_seed = 0;
   int shard = 0, num_shards = 1;
   /// The --scenario folder the sweep ran on ("" for a simulated world); information only: its

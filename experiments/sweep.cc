@@ -391,7 +391,8 @@ Plan MakePlan(const SweepOptions& options) {
   m.configuration["estimators"] = Join(plan.estimators, ",");
   m.configuration["trials"] = std::to_string(plan.trials);
   m.configuration["seed"] = std::to_string(options.seed);
-  m.configuration["world-seed"] = std::to_string(options.world.world_seed);
+  // A scenario's files fix its world: no world seed to record (LoadScenario refuses one).
+  if (!options.scenario) m.configuration["world-seed"] = std::to_string(options.world.world_seed);
   m.configuration["duration"] = Num(options.world.trajectory.duration_s);
   m.configuration["assumed-sigma-scale"] = Num(options.assumed_sigma_scale);
   if (options.scenario) {
@@ -404,7 +405,7 @@ Plan MakePlan(const SweepOptions& options) {
   m.estimators = plan.estimators;
   m.trials = plan.trials;
   m.seed = options.seed;
-  m.world_seed = options.world.world_seed;
+  m.world_seed = options.scenario ? 0 : options.world.world_seed;
   m.shard = options.shard;
   m.num_shards = options.num_shards;
   return plan;

@@ -199,7 +199,7 @@ json TrajectoryJson(const Manifest& manifest, int points) {
     omega.push_back(Vec3Json(s.R_sb.transpose() * s.omega_s));
   }
   json out = {
-      {"world_seed", world_seed},
+      {"world_seed", manifest.scenario.empty() ? json(world_seed) : json()},  // null: a scenario
       {"duration_s", manifest.scenario.empty() ? SweepTrajectory(manifest, &world_seed).duration_s
                                                : static_cast<double>(samples.back().t_ns) /
                                                      static_cast<double>(core::kNsPerSecond)},
@@ -474,7 +474,8 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
                    {"estimators", manifest.estimators},
                    {"trials", manifest.trials},
                    {"seed", manifest.seed},
-                   {"world_seed", manifest.world_seed},
+                   {"world_seed", manifest.scenario.empty() ? json(manifest.world_seed) : json()},
+                   {"scenario", manifest.scenario},
                    {"shard", manifest.shard},
                    {"num_shards", manifest.num_shards},
                    {"configuration", manifest.configuration}};

@@ -73,7 +73,13 @@ TEST(ScenarioCommand, SweepOnTheFolderEqualsTheSweepOnItsWorld) {
   EXPECT_EQ(manifest.at("scenario").get<std::string>(), fs::absolute(Scenario()).string());
   EXPECT_EQ(manifest.at("configuration").at("scenario-checksum").get<std::string>().size(), 16u);
   EXPECT_EQ(manifest.at("configuration").at("scenario-truth"), "groundtruth_exact.csv");
-  EXPECT_FALSE(nlohmann::json::parse(ReadText(world + "/manifest.json")).contains("scenario"));
+  // The folder fixes the world: no world seed is recorded for it (the simulated sweep has one).
+  EXPECT_FALSE(manifest.contains("world_seed"));
+  EXPECT_FALSE(manifest.at("configuration").contains("world-seed"));
+  const auto world_manifest = nlohmann::json::parse(ReadText(world + "/manifest.json"));
+  EXPECT_FALSE(world_manifest.contains("scenario"));
+  EXPECT_EQ(world_manifest.at("world_seed"), 3);
+  EXPECT_EQ(world_manifest.at("configuration").at("world-seed"), "3");
 
   // Shards of the scenario sweep merge into the same files.
   std::string shards;

@@ -174,6 +174,7 @@ def configuration_rows(sweep):
     info = sweep.info
     rows = [["preset", info["preset"]], ["estimators", ", ".join(info["estimators"])],
             ["trials per setting", str(info["trials"])], ["seed", str(info["seed"])],
+            ["scenario", info["scenario"]] if info.get("scenario") else
             ["world seed", str(info["world_seed"])]]
     rows += variant_rows(info)
     rows += [["duration [s]", info["configuration"].get("duration", "?")],

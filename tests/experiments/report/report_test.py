@@ -278,6 +278,17 @@ class PairedTest(unittest.TestCase):
                          [["variant ekf-k", "ekf with max-features=30"],
                           ["variant ekf-same", "ekf with the same options"]])
 
+    def test_the_configuration_names_the_world_seed_or_else_the_scenario_folder(self):
+        d = report_data()
+        rows = dict(map(tuple, page.configuration_rows(data.Sweep(d))))
+        self.assertEqual(rows["world seed"], "2")
+        self.assertNotIn("scenario", rows)
+        d = report_data()
+        d["sweep"].update({"world_seed": None, "scenario": "/data/run1"})
+        rows = dict(map(tuple, page.configuration_rows(data.Sweep(d))))
+        self.assertEqual(rows["scenario"], "/data/run1")
+        self.assertNotIn("world seed", rows)
+
 
 def with_bounds(d, factors, bounded=("noise-0.5", "noise-1")):
     """d with a Cramer-Rao bound on the settings named in `bounded`, built so that each
