@@ -13,7 +13,8 @@
 #           --save-every MIN also saves every MIN minutes while the sweeps run, and once at
 #           the end (default 0: never; a session's stop then loses everything since the last
 #           save by hand). run builds the program alone.
-#   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them)
+#   save    compress every sweep's manifest.json and state/ into data/paper-study/ (commit them;
+#           a checkpoint not changed since its saved copy is left as it is)
 #   restore only the restoring step of run (e.g. to resume by hand or to read a partial run)
 #   status  the settings each sweep has finished
 # SWEEP... (paper, insertion, batch) picks the sweeps of any command, and run's order (default:
@@ -78,6 +79,8 @@ case $command in
       for f in "$out/$name"/state/setting-*.txt; do
         [ -f "$f" ] || continue
         target=$data/$name/state/$(basename "$f").xz
+        # Unchanged since its last save (a finished setting): ~3 s of a core saved per file.
+        [ "$target" -nt "$f" ] && continue
         xz -9 -c "$f" > "$target.tmp-$$" && mv "$target.tmp-$$" "$target"
       done
       saved=("$data/$name"/state/*.xz)
@@ -114,9 +117,9 @@ fi
 
 VIOMC_BUILD_TARGETS=viomc "$root/scripts/setup.sh"
 if ((save_every > 0)); then
-  (while sleep $((save_every * 60)); do "$0" save; done) &
+  (while sleep $((save_every * 60)); do "$0" save "${names[@]}"; done) &
   saver=$!
-  trap 'kill "$saver" 2>/dev/null; "$0" save' EXIT
+  trap 'kill "$saver" 2>/dev/null; "$0" save "${names[@]}"' EXIT
 fi
 for name in "${names[@]}"; do
   dir=$out/$name
