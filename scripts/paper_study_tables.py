@@ -14,8 +14,8 @@
   in the report, so "n/r" there).
 - Insertion: the joint insertion (ekf) against the XIVO-style subfilter (ekf-xivo) per noise
   setting, paired on the same trials: mean ATE, the paired ratio with its 95 % interval, NEES.
-Settings or estimators missing from a sweep are left out (a sweep in progress gives the
-settings it has finished).
+Settings or estimators missing from a sweep are left out; the trials are read from the sweep's
+checkpoints (state/), so a sweep in progress gives the trials it has done.
 """
 import argparse
 import csv
@@ -46,21 +46,63 @@ def mean_interval(values):
     return m, m - h, m + h
 
 
+# A checkpoint row (docs/design.md, state/setting-INDEX.txt): estimator, trial, these columns of
+# trials.csv in its order, then the trial's wall time.
+STATE_COLUMNS = ["ate_se3_rmse", "ate_posyaw_rmse", "ate_none_rmse", "rpe_trans_rmse",
+                 "rpe_rot_rmse_deg", "scale_factor", "nees_pose_mean", "nees_state_mean",
+                 "nees_pose_in_band", "final_position_error_m", "frames", "features_in_state_mean",
+                 "gating_rejections", "nees_roll_pitch_mean", "nees_yaw_mean",
+                 "nees_position_mean", "nees_velocity_mean", "diverged", "diverged_reason"]
+
+
+def read_state(folder):
+    """The trials.csv rows (as dicts, the columns the tables use) of the sweep's checkpoints,
+    state/setting-INDEX.txt: the authoritative copy, current while the sweep runs, where
+    trials.csv is rewritten only when it stops."""
+    import json
+    with open(os.path.join(folder, "manifest.json")) as f:
+        settings = json.load(f)["settings"]
+    out = []
+    for s in settings:
+        path = os.path.join(folder, "state", f"setting-{s['index']}.txt")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            lines = f.read().split("\n")
+        if not lines[0].startswith("viomc-setting-state ") or not lines[4].startswith("rows "):
+            sys.exit(f"paper_study_tables: {path}:1: not a version 2 checkpoint")
+        count = int(lines[4].split()[1])
+        for n, line in enumerate(lines[5:5 + count], start=6):
+            cells = line.split(",")
+            if len(cells) != len(STATE_COLUMNS) + 3:
+                sys.exit(f"paper_study_tables: {path}:{n}: {len(cells)} fields, not "
+                         f"{len(STATE_COLUMNS) + 3}")
+            r = {"setting_name": s["name"], "estimator": cells[0], "trial": cells[1]}
+            r.update(zip(STATE_COLUMNS, cells[2:]))
+            out.append(r)
+    return out
+
+
 def read_trials(folder):
     """{(setting_name, estimator): [row, ...]} of the trials that did not diverge, in setting
-    order; the setting order as a list."""
-    path = os.path.join(folder, "trials.csv")
-    if not os.path.exists(path):
-        sys.exit(f"paper_study_tables: {path}: no trials.csv (run or resume the sweep first)")
+    order; the setting order as a list. From the checkpoints when the folder has them, else from
+    trials.csv."""
+    if os.path.isdir(os.path.join(folder, "state")):
+        table = read_state(folder)
+    else:
+        path = os.path.join(folder, "trials.csv")
+        if not os.path.exists(path):
+            sys.exit(f"paper_study_tables: {folder}: neither state/ nor trials.csv (run the sweep)")
+        with open(path, newline="") as f:
+            table = list(csv.DictReader(f))
     rows, order = {}, []
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            key = (r["setting_name"], r["estimator"])
-            if r["setting_name"] not in order:
-                order.append(r["setting_name"])
-            rows.setdefault(key, [])
-            if r["diverged"] == "0":
-                rows[key].append(r)
+    for r in table:
+        key = (r["setting_name"], r["estimator"])
+        if r["setting_name"] not in order:
+            order.append(r["setting_name"])
+        rows.setdefault(key, [])
+        if r["diverged"] == "0":
+            rows[key].append(r)
     return rows, order
 
 
