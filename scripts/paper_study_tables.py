@@ -19,6 +19,7 @@ checkpoints (state/), so a sweep in progress gives the trials it has done.
 """
 import argparse
 import csv
+import json
 import math
 import os
 import re
@@ -59,7 +60,6 @@ def read_state(folder):
     """The trials.csv rows (as dicts, the columns the tables use) of the sweep's checkpoints,
     state/setting-INDEX.txt: the authoritative copy, current while the sweep runs, where
     trials.csv is rewritten only when it stops."""
-    import json
     with open(os.path.join(folder, "manifest.json")) as f:
         settings = json.load(f)["settings"]
     out = []

@@ -475,7 +475,6 @@ json ReportData(const std::string& dir, const Manifest& manifest, int trajectory
                    {"trials", manifest.trials},
                    {"seed", manifest.seed},
                    {"world_seed", manifest.scenario.empty() ? json(manifest.world_seed) : json()},
-                   {"scenario", manifest.scenario},
                    {"shard", manifest.shard},
                    {"num_shards", manifest.num_shards},
                    {"configuration", manifest.configuration}};

@@ -172,9 +172,10 @@ def variant_rows(info):
 def configuration_rows(sweep):
     """(option, value) rows describing the run."""
     info = sweep.info
+    traj = sweep.data["trajectory"]
     rows = [["preset", info["preset"]], ["estimators", ", ".join(info["estimators"])],
             ["trials per setting", str(info["trials"])], ["seed", str(info["seed"])],
-            ["scenario", info["scenario"]] if info.get("scenario") else
+            ["scenario", traj["scenario"]] if traj.get("scenario") else
             ["world seed", str(info["world_seed"])]]
     rows += variant_rows(info)
     rows += [["duration [s]", info["configuration"].get("duration", "?")],
@@ -182,7 +183,6 @@ def configuration_rows(sweep):
              ["sweep folder", info["folder"]]]
     if info["num_shards"] > 1:
         rows.append(["shard", "%d of %d" % (info["shard"], info["num_shards"])])
-    traj = sweep.data["trajectory"]
     rows.append(["path length [m]", fmt(traj["path_length_m"])])
     return rows
 

@@ -284,7 +284,8 @@ class PairedTest(unittest.TestCase):
         self.assertEqual(rows["world seed"], "2")
         self.assertNotIn("scenario", rows)
         d = report_data()
-        d["sweep"].update({"world_seed": None, "scenario": "/data/run1"})
+        d["sweep"]["world_seed"] = None
+        d["trajectory"].update({"world_seed": None, "scenario": "/data/run1"})
         rows = dict(map(tuple, page.configuration_rows(data.Sweep(d))))
         self.assertEqual(rows["scenario"], "/data/run1")
         self.assertNotIn("world seed", rows)
