@@ -2,6 +2,7 @@
 """Issue 21's tables from the study's sweeps (scripts/paper_study.sh), as markdown on stdout.
 
   paper_study_tables.py --paper DIR [--insertion DIR] [--old docs/paper-report.md]
+                        [--new-report REPORT/report.md]
 
 - NEES per block: for each setting and estimator, the mean over trials of each trial's mean NEES
   of a block (roll-pitch 2, yaw 1, position 3, velocity 3, pose 6 dof) with its 95 % Monte-Carlo
@@ -10,8 +11,9 @@
   the test of the mean; the report's "NEES in band" is the per-frame chi-square band, which the
   frames' correlation within a trial makes too narrow for a trial mean: docs/swf.md, session 12.)
 - Old against new: mean ATE, mean pose NEES and mean scale factor at the settings issue 21 names,
-  the old run's from its report (docs/paper-report.md: ATE and rho; its per-setting NEES was not
-  in the report, so "n/r" there).
+  the old run's from its report (docs/paper-report.md: ATE and rho; its per-setting mean NEES was
+  not in the report, so "n/r" there), and the reports' "NEES in band" of both runs (the new one's
+  from --new-report, the new run's report.md, once it is written).
 - Insertion: the joint insertion (ekf) against the XIVO-style subfilter (ekf-xivo) per noise
   setting, paired on the same trials: mean ATE, the paired ratio with its 95 % interval, NEES.
 Settings or estimators missing from a sweep are left out; the trials are read from the sweep's
@@ -126,8 +128,10 @@ def nees_table(rows, order):
             print(f"| {setting} | {estimator} | {len(rs)} | " + " | ".join(cells) + " |")
 
 
-def old_values(path):
-    """{(setting, estimator): (mean ATE, mean rho)} from an old report.md's setting tables."""
+def report_values(path):
+    """{(setting, estimator): (mean ATE, mean rho, NEES in band)} from a report.md's setting
+    tables; "NEES in band" is the report's: the fraction of frames whose pose NEES averaged over
+    the setting's trials lies in its chi-square band (from the sweep's stats, not the trials)."""
     out = {}
     if not path or not os.path.exists(path):
         return out
@@ -143,16 +147,20 @@ def old_values(path):
             row = dict(zip(header, cells))
             try:
                 out[(row["setting"], row["estimator"])] = (float(row["ATE mean [m]"]),
-                                                           float(row["rho mean"]))
-            except ValueError:
+                                                           float(row["rho mean"]),
+                                                           float(row["NEES in band"]))
+            except (KeyError, ValueError):
                 pass
     return out
 
 
-def old_vs_new(rows, old):
+def old_vs_new(rows, old, new_report):
+    """Old against new at the settings of OLD_VS_NEW: the new means from the trials, the old
+    run's from its report (its mean pose NEES per setting was not in the report: "n/r"), the
+    fraction of frames in band from both reports (new: "n/r" until the new report exists)."""
     print("| setting | estimator | ATE mean old [mm] | ATE mean new [mm] | pose NEES old | "
-          "pose NEES new | rho mean old | rho mean new |")
-    print("|---|---|---|---|---|---|---|---|")
+          "pose NEES new | NEES in band old | NEES in band new | rho mean old | rho mean new |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for setting in OLD_VS_NEW:
         for estimator in ("ekf", "swf"):
             rs = rows.get((setting, estimator))
@@ -162,10 +170,13 @@ def old_vs_new(rows, old):
             nees = sum(float(r["nees_pose_mean"]) for r in rs) / len(rs)
             rho = sum(float(r["scale_factor"]) for r in rs) / len(rs)
             o = old.get((setting, estimator))
+            n = new_report.get((setting, estimator))
             o_ate = g(1e3 * o[0]) if o else "n/r"
             o_rho = f"{o[1]:.4g}" if o else "n/r"
+            o_band = g(o[2], 2) if o else "n/r"
+            n_band = g(n[2], 2) if n else "n/r"
             print(f"| {setting} | {estimator} | {o_ate} | {g(1e3 * ate)} | n/r | {g(nees)} | "
-                  f"{o_rho} | {rho:.4g} |")
+                  f"{o_band} | {n_band} | {o_rho} | {rho:.4g} |")
 
 
 def insertion_table(rows, order):
@@ -196,12 +207,14 @@ def main():
     p.add_argument("--paper", required=True, help="the paper sweep's folder")
     p.add_argument("--insertion", help="the insertion sweep's folder (ekf, ekf-xivo)")
     p.add_argument("--old", default=None, help="the old run's report.md (old against new)")
+    p.add_argument("--new-report", default=None,
+                   help="the new run's report.md (its NEES in band, old against new)")
     a = p.parse_args()
     rows, order = read_trials(a.paper)
     print("## NEES per block (mean over trials, 95 % Monte-Carlo interval)\n")
     nees_table(rows, order)
     print("\n## Old against new\n")
-    old_vs_new(rows, old_values(a.old))
+    old_vs_new(rows, report_values(a.old), report_values(a.new_report))
     if a.insertion:
         irows, iorder = read_trials(a.insertion)
         print("\n## Joint against XIVO-style (subfilter) insertion\n")
