@@ -80,13 +80,12 @@ case $command in
         [ -f "$f" ] || continue
         target=$data/$name/state/$(basename "$f").xz
         # Unchanged since its last save (a finished setting): ~3 s of a core saved per file.
-        # The saved copy carries the time of the checkpoint it was made from (not of the save),
-        # so a checkpoint that the sweep replaces while it is compressed is newer and saved again.
+        # The saved copy carries the checkpoint's time as read before compressing it (not the
+        # save's), so a checkpoint that the sweep replaces meanwhile is newer and saved again.
         [ -f "$target" ] && ! [ "$f" -nt "$target" ] && continue
-        cp -p "$f" "$target.src-$$"
-        xz -9 -c "$target.src-$$" > "$target.tmp-$$" && touch -r "$target.src-$$" "$target.tmp-$$" &&
+        stamp=$(stat -c %y "$f")
+        xz -9 -c "$f" > "$target.tmp-$$" && touch -d "$stamp" "$target.tmp-$$" &&
           mv "$target.tmp-$$" "$target"
-        rm -f "$target.src-$$"
       done
       saved=("$data/$name"/state/*.xz)
       echo "save: $name: ${#saved[@]} settings' checkpoints in $data/$name"
@@ -105,14 +104,15 @@ case $command in
 esac
 
 restore() {
-  local name=$1 dir=$out/$1 f
+  local name=$1 dir=$out/$1 f restored
   if [ ! -d "$dir" ] && [ -f "$data/$name/manifest.json" ]; then
     mkdir -p "$dir/state"
     cp "$data/$name/manifest.json" "$dir/"
     for f in "$data/$name"/state/*.xz; do
       [ -f "$f" ] || continue
-      xz -d -c "$f" > "$dir/state/$(basename "$f" .xz)"
-      touch -r "$f" "$dir/state/$(basename "$f" .xz)"  # as old as its copy: save skips it
+      restored=$dir/state/$(basename "$f" .xz)
+      xz -d -c "$f" > "$restored"
+      touch -r "$f" "$restored"  # as old as its saved copy: save skips it
     done
     echo "paper_study.sh: $name restored from $data/$name into $dir"
   fi
