@@ -69,6 +69,8 @@ trial_code=(core simulation estimators evaluation experiments/trial_runner.cc
 
 case $command in
   save)
+    # A save cut off (the sweep stopped by hand, pkill) removes its own temporary files.
+    trap 'rm -f "$data"/*/manifest.json.tmp-$$ "$data"/*/state/*.tmp-$$' EXIT
     for name in "${names[@]}"; do
       [ -f "$out/$name/manifest.json" ] || continue
       mkdir -p "$data/$name/state"
